@@ -1,0 +1,25 @@
+"""heligym: helicopter flight dynamics (Bo105, UH-60A) with trim and linearization.
+
+Not the older, unrelated ``heli-gym`` project, which also imports as ``heligym``.
+"""
+
+from __future__ import annotations
+
+from .aircraft import Aircraft, AircraftError, load_aircraft, pack_params
+from .linearize import LinearModel, linearize
+from .trim import TrimError, TrimResult, trim, trim_sweep
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Aircraft",
+    "AircraftError",
+    "LinearModel",
+    "TrimError",
+    "TrimResult",
+    "load_aircraft",
+    "linearize",
+    "pack_params",
+    "trim",
+    "trim_sweep",
+]

@@ -1,0 +1,331 @@
+"""Aircraft as data: one TOML file per helicopter, loaded into a frozen, validated record.
+
+``load_aircraft("bo105")`` loads a bundled file; ``load_aircraft("path/to/my_heli.toml")`` any
+file in the same format (see ``bo105.toml`` for the annotated format). Every problem raises
+``AircraftError`` (a ``ValueError``) naming the file, the key and the value.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+
+from .. import params as ip
+from ..atmosphere import G0, RHO0
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+BUNDLED = ("bo105", "uh60a")
+
+# kind: "float" (finite), "pos" (> 0), "nonneg" (>= 0), "frac" ([0, 1)), "int" (positive
+# integer), "str", "vecN" (N finite floats), "range" ([min, max] with min < max).
+SCHEMA: dict[str, dict[str, str]] = {
+    "meta": {"name": "str", "description": "str"},
+    "main_rotor": {
+        "radius_m": "pos", "omega_rad_s": "pos", "blades": "int", "chord_m": "pos",
+        "lift_slope_per_rad": "pos", "delta0": "nonneg", "delta2": "nonneg", "twist_rad": "float",
+        "flap_inertia_kg_m2": "pos", "lock_number": "pos", "hub_stiffness_Nm_per_rad": "nonneg",
+        "hinge_offset_ratio": "frac", "shaft_tilt_rad": "float", "hub_position_m": "vec3",
+        "induced_power_factor": "pos",
+    },
+    "tail_rotor": {
+        "radius_m": "pos", "omega_rad_s": "pos", "blades": "int", "chord_m": "pos",
+        "lift_slope_per_rad": "pos", "delta0": "nonneg", "delta2": "nonneg", "twist_rad": "float",
+        "lock_number": "nonneg", "delta3_rad": "float", "cant_rad": "float", "fin_blockage": "frac",
+        "hub_position_m": "vec3",
+    },
+    "fuselage": {
+        "model": "str", "reference_speed_mps": "pos", "angle_limit_rad": "pos",
+        "X_poly": "vec4", "Z_poly": "vec4", "M_poly": "vec4", "Y_poly": "vec4", "N_poly": "vec4",
+        "drag_area_m2": "vec3",
+    },
+    "tailplane": {
+        "area_m2": "nonneg", "lift_slope_per_rad": "nonneg", "incidence_rad": "float",
+        "position_m": "vec2", "stall_rad": "pos", "downwash_factor": "nonneg",
+    },
+    "fin": {
+        "area_m2": "nonneg", "lift_slope_per_rad": "nonneg", "incidence_rad": "float",
+        "position_m": "vec2", "stall_rad": "pos",
+    },
+    "mass": {
+        "mass_kg": "pos", "Ixx_kg_m2": "pos", "Iyy_kg_m2": "pos", "Izz_kg_m2": "pos",
+        "Ixz_kg_m2": "float",
+    },
+    "powerplant": {"transmission_loss": "frac", "max_power_W": "pos"},
+    "controls": {
+        "theta0_rad": "range", "theta1s_rad": "range", "theta1c_rad": "range",
+        "theta0T_rad": "range",
+    },
+}
+# Keys of which exactly one of each pair must be given.
+ALTERNATIVES = {
+    "main_rotor": (
+        ("flap_inertia_kg_m2", "lock_number"),
+        ("hub_stiffness_Nm_per_rad", "hinge_offset_ratio"),
+    )
+}
+CONTROL_KEYS = ("theta0_rad", "theta1s_rad", "theta1c_rad", "theta0T_rad")
+
+
+class AircraftError(ValueError):
+    """An aircraft file or record is invalid; the message names file, key and value."""
+
+
+@dataclass(frozen=True)
+class Aircraft:
+    """A validated helicopter description (SI units, radians), read-only.
+
+    ``data[section][key]`` holds the values of the TOML file; derived quantities are
+    properties. ``control_ranges`` is a (4, 2) array of [min, max] for
+    (theta0, theta1s, theta1c, theta0T) in rad.
+    """
+
+    name: str
+    source: str
+    data: Mapping[str, Mapping[str, Any]] = field(repr=False)
+
+    def __getitem__(self, section: str) -> Mapping[str, Any]:
+        return self.data[section]
+
+    @property
+    def mass_kg(self) -> float:
+        return float(self.data["mass"]["mass_kg"])
+
+    @property
+    def control_ranges(self) -> np.ndarray:
+        return np.array([self.data["controls"][k] for k in CONTROL_KEYS], dtype=float)
+
+    @property
+    def flap_inertia_kg_m2(self) -> float:
+        """I_beta, given or from the sea-level Lock number: I_beta = rho0 a c R^4 / gamma."""
+        mr = self.data["main_rotor"]
+        if "flap_inertia_kg_m2" in mr:
+            return float(mr["flap_inertia_kg_m2"])
+        return RHO0 * mr["lift_slope_per_rad"] * mr["chord_m"] * mr["radius_m"] ** 4 / mr["lock_number"]
+
+    @property
+    def flap_frequency_ratio2(self) -> float:
+        """lambda_beta^2 = 1 + K_beta/(I_beta Omega^2); for a hinge offset e (uniform blade,
+        Venkatesan 2015 ch. 4; Padfield 2007 eq. 3.41): 1 + 3 e / (2 (1 - e))."""
+        mr = self.data["main_rotor"]
+        if "hinge_offset_ratio" in mr:
+            e = mr["hinge_offset_ratio"]
+            return 1.0 + 1.5 * e / (1.0 - e)
+        return 1.0 + mr["hub_stiffness_Nm_per_rad"] / (self.flap_inertia_kg_m2 * mr["omega_rad_s"] ** 2)
+
+    @property
+    def hub_stiffness_Nm_per_rad(self) -> float:
+        """Centre-spring stiffness K_beta (equivalent one for a hinge offset)."""
+        om = self.data["main_rotor"]["omega_rad_s"]
+        return (self.flap_frequency_ratio2 - 1.0) * self.flap_inertia_kg_m2 * om * om
+
+    @property
+    def solidity(self) -> float:
+        mr = self.data["main_rotor"]
+        return mr["blades"] * mr["chord_m"] / (math.pi * mr["radius_m"])
+
+    @property
+    def lock_number(self) -> float:
+        """Sea-level Lock number gamma = rho0 a c R^4 / I_beta."""
+        mr = self.data["main_rotor"]
+        return RHO0 * mr["lift_slope_per_rad"] * mr["chord_m"] * mr["radius_m"] ** 4 / self.flap_inertia_kg_m2
+
+    def replace(self, **changes: float) -> "Aircraft":
+        """A copy with values changed, keys as ``"section.key"`` (validated again).
+
+        Example: ``ac.replace(**{"mass.mass_kg": 2400.0})``.
+        """
+        raw = {s: dict(v) for s, v in self.data.items()}
+        for dotted, value in changes.items():
+            section, _, key = dotted.partition(".")
+            if section not in SCHEMA or key not in SCHEMA[section]:
+                raise AircraftError(f"{self.source}: unknown key {dotted!r}")
+            raw[section][key] = value
+        return _validate(raw, self.source)
+
+
+def _fail(src: str, section: str, key: str, value: Any, why: str) -> AircraftError:
+    return AircraftError(f"{src}: [{section}] {key} = {value!r}: {why}")
+
+
+def _check_value(src: str, section: str, key: str, kind: str, value: Any) -> Any:
+    def num(x: Any) -> float:
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
+            raise _fail(src, section, key, value, "expected a number")
+        if not math.isfinite(x):
+            raise _fail(src, section, key, value, "must be finite")
+        return float(x)
+
+    if kind == "str":
+        if not isinstance(value, str):
+            raise _fail(src, section, key, value, "expected a string")
+        return value
+    if kind == "int":
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise _fail(src, section, key, value, "expected a positive integer")
+        return int(value)
+    if kind.startswith("vec") or kind == "range":
+        n = 2 if kind == "range" else int(kind[3:])
+        if not isinstance(value, (list, tuple)) or len(value) != n:
+            raise _fail(src, section, key, value, f"expected a list of {n} numbers")
+        vals = tuple(num(v) for v in value)
+        if kind == "range" and not vals[0] < vals[1]:
+            raise _fail(src, section, key, value, "range needs min < max")
+        return vals
+    x = num(value)
+    if kind == "pos" and not x > 0.0:
+        raise _fail(src, section, key, value, "must be positive")
+    if kind == "nonneg" and x < 0.0:
+        raise _fail(src, section, key, value, "must be non-negative")
+    if kind == "frac" and not 0.0 <= x < 1.0:
+        raise _fail(src, section, key, value, "must be in [0, 1)")
+    return x
+
+
+def _validate(raw: Mapping[str, Any], src: str) -> Aircraft:
+    for section in raw:
+        if section not in SCHEMA:
+            raise AircraftError(f"{src}: unknown section [{section}]")
+    out: dict[str, Mapping[str, Any]] = {}
+    for section, keys in SCHEMA.items():
+        if section not in raw or not isinstance(raw[section], Mapping):
+            raise AircraftError(f"{src}: missing section [{section}]")
+        given = raw[section]
+        for key in given:
+            if key not in keys:
+                raise AircraftError(f"{src}: [{section}] unknown key {key!r}")
+        optional = {k for pair in ALTERNATIVES.get(section, ()) for k in pair}
+        for pair in ALTERNATIVES.get(section, ()):
+            present = [k for k in pair if k in given]
+            if len(present) != 1:
+                raise AircraftError(f"{src}: [{section}] give exactly one of {pair[0]!r} or {pair[1]!r}")
+        vals: dict[str, Any] = {}
+        for key, kind in keys.items():
+            if key not in given:
+                if key in optional:
+                    continue
+                raise AircraftError(f"{src}: [{section}] missing key {key!r}")
+            vals[key] = _check_value(src, section, key, kind, given[key])
+        out[section] = MappingProxyType(vals)
+    if out["fuselage"]["model"] not in ("table", "flat_plate"):
+        raise _fail(src, "fuselage", "model", out["fuselage"]["model"], "expected 'table' or 'flat_plate'")
+    m = out["mass"]
+    if m["Ixx_kg_m2"] * m["Izz_kg_m2"] - m["Ixz_kg_m2"] ** 2 <= 0.0:
+        raise _fail(src, "mass", "Ixz_kg_m2", m["Ixz_kg_m2"], "inertia tensor is not positive definite")
+    name = out["meta"]["name"]
+    return Aircraft(name=name, source=src, data=MappingProxyType(out))
+
+
+def load_aircraft(name_or_path: "str | Path | Aircraft") -> Aircraft:
+    """Load a bundled aircraft by name (``"bo105"``, ``"uh60a"``) or any TOML file by path."""
+    if isinstance(name_or_path, Aircraft):
+        return name_or_path
+    text: str
+    s = str(name_or_path)
+    if s in BUNDLED:
+        src = f"heligym/aircraft/{s}.toml"
+        text = resources.files(__package__).joinpath(f"{s}.toml").read_text(encoding="utf-8")
+    else:
+        path = Path(s)
+        if path.suffix != ".toml" and not path.exists():
+            raise AircraftError(
+                f"aircraft={s!r}: not a bundled aircraft ({', '.join(BUNDLED)}) nor a TOML file"
+            )
+        if not path.is_file():
+            raise AircraftError(f"aircraft={s!r}: file not found")
+        src = str(path)
+        text = path.read_text(encoding="utf-8")
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:  # message carries line and column
+        raise AircraftError(f"{src}: TOML syntax error: {exc}") from exc
+    return _validate(raw, src)
+
+
+def pack_params(
+    aircraft: Aircraft, ground_altitude_m: float = -1.0e4, ground_effect: bool = True
+) -> np.ndarray:
+    """The flat float64 parameter vector (``params.N_PARAMS``,) the kernels read.
+
+    ``ground_altitude_m``: ground elevation (m above sea level); the default puts the ground
+    far below (no ground effect). ``ground_effect``: Cheeseman-Bennett model on/off.
+    """
+    d = aircraft.data
+    mr, tr, fu, ht, vf, ms, pp = (
+        d["main_rotor"], d["tail_rotor"], d["fuselage"], d["tailplane"], d["fin"], d["mass"],
+        d["powerplant"],
+    )
+    p = np.zeros(ip.N_PARAMS)
+    p[ip.MR_R] = mr["radius_m"]
+    p[ip.MR_OMEGA] = mr["omega_rad_s"]
+    p[ip.MR_NB] = mr["blades"]
+    p[ip.MR_SIGMA] = aircraft.solidity
+    p[ip.MR_CHORD] = mr["chord_m"]
+    p[ip.MR_A0] = mr["lift_slope_per_rad"]
+    p[ip.MR_DELTA0] = mr["delta0"]
+    p[ip.MR_DELTA2] = mr["delta2"]
+    p[ip.MR_TWIST] = mr["twist_rad"]
+    p[ip.MR_IBETA] = aircraft.flap_inertia_kg_m2
+    p[ip.MR_KBETA] = aircraft.hub_stiffness_Nm_per_rad
+    p[ip.MR_SHAFT_TILT] = mr["shaft_tilt_rad"]
+    p[ip.MR_X], p[ip.MR_Y], p[ip.MR_Z] = mr["hub_position_m"]
+    p[ip.MR_KTIP] = mr["induced_power_factor"]
+    p[ip.TR_R] = tr["radius_m"]
+    p[ip.TR_OMEGA] = tr["omega_rad_s"]
+    p[ip.TR_SIGMA] = tr["blades"] * tr["chord_m"] / (math.pi * tr["radius_m"])
+    p[ip.TR_A0] = tr["lift_slope_per_rad"]
+    p[ip.TR_DELTA0] = tr["delta0"]
+    p[ip.TR_DELTA2] = tr["delta2"]
+    p[ip.TR_TWIST] = tr["twist_rad"]
+    p[ip.TR_LOCK] = tr["lock_number"]
+    p[ip.TR_TAN_DELTA3] = math.tan(tr["delta3_rad"])
+    p[ip.TR_CANT] = tr["cant_rad"]
+    p[ip.TR_BLOCKAGE] = tr["fin_blockage"]
+    p[ip.TR_X], p[ip.TR_Y], p[ip.TR_Z] = tr["hub_position_m"]
+    p[ip.FUS_HAS_TABLE] = 1.0 if fu["model"] == "table" else 0.0
+    p[ip.FUS_VREF] = fu["reference_speed_mps"]
+    for base, key in ((ip.FUS_X0, "X_poly"), (ip.FUS_Z0, "Z_poly"), (ip.FUS_M0, "M_poly"),
+                      (ip.FUS_Y0, "Y_poly"), (ip.FUS_N0, "N_poly")):
+        p[base:base + 4] = fu[key]
+    p[ip.FUS_FX], p[ip.FUS_FY], p[ip.FUS_FZ] = fu["drag_area_m2"]
+    p[ip.FUS_ALPHA_MAX] = fu["angle_limit_rad"]
+    p[ip.HT_S] = ht["area_m2"]
+    p[ip.HT_A] = ht["lift_slope_per_rad"]
+    p[ip.HT_INC] = ht["incidence_rad"]
+    p[ip.HT_X], p[ip.HT_Z] = ht["position_m"]
+    p[ip.HT_ALPHA_STALL] = ht["stall_rad"]
+    p[ip.HT_KDW] = ht["downwash_factor"]
+    p[ip.VF_S] = vf["area_m2"]
+    p[ip.VF_A] = vf["lift_slope_per_rad"]
+    p[ip.VF_INC] = vf["incidence_rad"]
+    p[ip.VF_X], p[ip.VF_Z] = vf["position_m"]
+    p[ip.VF_ALPHA_STALL] = vf["stall_rad"]
+    p[ip.MASS] = ms["mass_kg"]
+    p[ip.IXX] = ms["Ixx_kg_m2"]
+    p[ip.IYY] = ms["Iyy_kg_m2"]
+    p[ip.IZZ] = ms["Izz_kg_m2"]
+    p[ip.IXZ] = ms["Ixz_kg_m2"]
+    p[ip.TRANS_LOSS] = pp["transmission_loss"]
+    p[ip.GRAVITY] = G0
+    p[ip.GROUND_ALT] = float(ground_altitude_m)
+    p[ip.GROUND_EFFECT] = 1.0 if ground_effect else 0.0
+    p[ip.MR_COS_TILT] = math.cos(mr["shaft_tilt_rad"])
+    p[ip.MR_SIN_TILT] = math.sin(mr["shaft_tilt_rad"])
+    p[ip.TR_COS_CANT] = math.cos(tr["cant_rad"])
+    p[ip.TR_SIN_CANT] = math.sin(tr["cant_rad"])
+    p[ip.HT_SIN_INC] = math.sin(ht["incidence_rad"])
+    p[ip.HT_COS_INC] = math.cos(ht["incidence_rad"])
+    p[ip.VF_SIN_INC] = math.sin(vf["incidence_rad"])
+    p[ip.VF_COS_INC] = math.cos(vf["incidence_rad"])
+    return p

@@ -1,0 +1,112 @@
+"""Frames, sign conventions and the layout of the state, control, wind and output vectors.
+
+See ``docs/conventions.md`` for the full statement. In short (Padfield 2007, ch. 3):
+
+* Earth axes: NED (x north, y east, z down), origin on the ground at sea level, flat earth.
+* Body axes: FRD at the c.g. (x forward, y starboard, z down).
+* Euler angles: 3-2-1 sequence (yaw ``psi``, pitch ``theta``, roll ``phi``).
+* Hub (shaft) axes: body axes rotated nose-down about y by the forward shaft tilt.
+* Hub-wind axes: hub axes rotated about the shaft so that x points along the in-plane air
+  velocity of the hub (Padfield 2007 sec. 3.2.1).
+* Rotor turns anticlockwise seen from above; blade azimuth ``psi`` is measured from the tail.
+* Controls (rad): collective ``theta0`` (root pitch), longitudinal cyclic ``theta1s`` (positive
+  tilts the disc aft), lateral cyclic ``theta1c`` (positive tilts the disc to starboard... see
+  docs), tail-rotor collective ``theta0T`` (positive: tail-rotor thrust to starboard).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# fmt: off
+# State vector (float64, SI units, radians). Body velocities are inertial (ground-relative).
+U, V, W = 0, 1, 2            # body-axis velocity of the c.g., m/s
+P, Q, R = 3, 4, 5            # body-axis angular rates, rad/s
+PHI, THETA, PSI = 6, 7, 8    # Euler angles 3-2-1, rad
+XN, YE, ZD = 9, 10, 11       # NED position of the c.g., m (z down: altitude = -z)
+N_STATE = 12
+
+# Controls (rad), Padfield's names.
+THETA0, THETA1S, THETA1C, THETA0T = 0, 1, 2, 3
+N_CONTROL = 4
+
+# Wind input: earth-frame air velocity (m/s) and body-axis air angular rates (rad/s).
+WIND_N, WIND_E, WIND_D, WIND_P, WIND_Q, WIND_R = 0, 1, 2, 3, 4, 5
+N_WIND = 6
+
+# Outputs of the derivative evaluation ("aux"), SI units and radians.
+A_THRUST = 0        # main rotor thrust along the shaft (up positive), N
+A_POWER_MR = 1      # main rotor shaft power, W
+A_POWER_TR = 2      # tail rotor shaft power, W
+A_POWER = 3         # total engine power (rotors + transmission loss), W
+A_LAMBDA0 = 4       # main rotor uniform induced inflow ratio (positive down)
+A_LAMBDA0_TR = 5    # tail rotor induced inflow ratio
+A_BETA0 = 6         # coning, rad
+A_BETA1C = 7        # longitudinal flapping in hub axes (positive: disc tilted forward), rad
+A_BETA1S = 8        # lateral flapping in hub axes (positive: disc tilted to port), rad
+A_THRUST_TR = 9     # tail rotor thrust, N
+A_MU = 10           # main rotor advance ratio
+A_CT = 11           # main rotor thrust coefficient
+A_AIRSPEED = 12     # true airspeed of the c.g., m/s
+A_HEIGHT_AGL = 13   # height of the c.g. above ground, m
+A_TORQUE = 14       # main rotor torque, N m
+A_RHO = 15          # air density, kg/m^3
+N_AUX = 16
+
+# Step status codes returned by the kernels.
+STATUS_OK = 0
+STATUS_NONFINITE = 1
+STATUS_DIVERGED = 2
+# fmt: on
+
+STATE_NAMES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x", "y", "z")
+STATE_UNITS: tuple[str, ...] = ("m/s",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("m",) * 3
+CONTROL_NAMES: tuple[str, ...] = ("theta0", "theta1s", "theta1c", "theta0T")
+WIND_NAMES: tuple[str, ...] = ("wind_n", "wind_e", "wind_d", "wind_p", "wind_q", "wind_r")
+AUX_NAMES: tuple[str, ...] = (
+    "thrust",
+    "power_main_rotor",
+    "power_tail_rotor",
+    "power",
+    "lambda0",
+    "lambda0_tail",
+    "beta0",
+    "beta1c",
+    "beta1s",
+    "thrust_tail",
+    "mu",
+    "ct",
+    "airspeed",
+    "height_agl",
+    "torque",
+    "rho",
+)
+
+KT_TO_MPS = 1852.0 / 3600.0
+FT_TO_M = 0.3048
+LB_TO_KG = 0.45359237
+SLUGFT2_TO_KGM2 = 14.593902937 * FT_TO_M**2
+
+
+@njit(cache=True, error_model="numpy")
+def body_from_earth(phi: float, theta: float, psi: float):
+    """Direction cosines C_be (row-major 9-tuple) with v_body = C_be v_earth; 3-2-1 Euler angles.
+
+    A tuple rather than an array so the hot path allocates nothing; ``dcm`` gives the array.
+    """
+    cph, sph = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(theta), math.sin(theta)
+    cps, sps = math.cos(psi), math.sin(psi)
+    return (
+        cth * cps, cth * sps, -sth,
+        sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth,
+        cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth,
+    )
+
+
+def dcm(phi: float, theta: float, psi: float) -> np.ndarray:
+    """C_be as a (3, 3) array (v_body = C_be @ v_earth)."""
+    return np.array(body_from_earth(phi, theta, psi)).reshape(3, 3)

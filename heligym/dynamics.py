@@ -1,0 +1,246 @@
+"""6-DOF rigid-body dynamics and the fixed-step RK4 kernels (single aircraft and batch).
+
+State, control, wind and output layouts are in ``heligym.conventions``; parameters in
+``heligym.params``. One implementation serves a single aircraft and a batch: ``step_batch`` is
+a ``prange`` loop that calls ``step`` on each row, so a row of a batch equals the single run
+bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from . import conventions as cv
+from . import params as ip
+from .airframe import fin_loads, fuselage_loads, tailplane_loads
+from .atmosphere import isa
+from .rotor import main_rotor_loads, tail_rotor_loads
+
+# A state whose speed or rates exceed these is reported as diverged (no real helicopter flight
+# reaches them; an unstable integration does quickly).
+MAX_SPEED_MPS = 300.0
+MAX_RATE_RADPS = 20.0
+
+
+@njit(cache=True, error_model="numpy")
+def derivative(x, u, wind, prm, dx, aux):
+    """State derivative dx/dt (12,) of state ``x`` (12,) under controls ``u`` (4, rad).
+
+    ``wind`` (6,): earth-frame air velocity (m/s) and body-axis air angular rates (rad/s).
+    Fills ``dx`` and ``aux`` (N_AUX,) in place.
+    """
+    phi, theta, psi = x[cv.PHI], x[cv.THETA], x[cv.PSI]
+    sph, cph = math.sin(phi), math.cos(phi)
+    sth, cth = math.sin(theta), math.cos(theta)
+    sps, cps = math.sin(psi), math.cos(psi)
+    # C_be (v_body = C_be v_earth), 3-2-1 Euler angles; as conventions.body_from_earth
+    c00, c01, c02 = cth * cps, cth * sps, -sth
+    c10, c11, c12 = sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth
+    c20, c21, c22 = cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth
+    # air-relative velocity of the c.g. in body axes: inertial velocity minus wind
+    wn, we, wd = wind[cv.WIND_N], wind[cv.WIND_E], wind[cv.WIND_D]
+    ua = x[cv.U] - (c00 * wn + c01 * we + c02 * wd)
+    va = x[cv.V] - (c10 * wn + c11 * we + c12 * wd)
+    wa = x[cv.W] - (c20 * wn + c21 * we + c22 * wd)
+    p, q, r = x[cv.P], x[cv.Q], x[cv.R]
+    pa, qa, ra = p - wind[cv.WIND_P], q - wind[cv.WIND_Q], r - wind[cv.WIND_R]
+
+    altitude = -x[cv.ZD]
+    _, _, rho, _ = isa(altitude)
+    height_agl = altitude - prm[ip.GROUND_ALT]
+
+    # ---- main rotor: hub velocity (v + w x r_hub) in shaft axes (Padfield 2007 eq. 3.44)
+    hx, hy, hz = prm[ip.MR_X], prm[ip.MR_Y], prm[ip.MR_Z]
+    uhb = ua + qa * hz - ra * hy
+    vhb = va + ra * hx - pa * hz
+    whb = wa + pa * hy - qa * hx
+    cg, sg = prm[ip.MR_COS_TILT], prm[ip.MR_SIN_TILT]
+    uh = uhb * cg + whb * sg
+    wh = -uhb * sg + whb * cg
+    ph = pa * cg + ra * sg
+    # hub height: c.g. height minus the earth-z of the hub offset (C_be^T r_hub)_z
+    hub_agl = height_agl - (c02 * hx + c12 * hy + c22 * hz)
+    (xr, yr, zr, lr, mr, nr, thrust, pmr, torque, lam0, b0, b1c, b1s, mu, ct) = main_rotor_loads(
+        uh, vhb, wh, ph, qa, u[cv.THETA0], u[cv.THETA1S], u[cv.THETA1C], rho,
+        hub_agl / prm[ip.MR_R], prm,
+    )
+    # shaft axes back to body axes
+    fx = xr * cg - zr * sg
+    fy = yr
+    fz = xr * sg + zr * cg
+    mlx = lr * cg - nr * sg
+    mly = mr
+    mlz = lr * sg + nr * cg
+    # moment about the c.g. = hub moment + r_hub x F
+    ml = mlx + hy * fz - hz * fy
+    mm = mly + hz * fx - hx * fz
+    mn = mlz + hx * fy - hy * fx
+
+    # ---- tail rotor: thrust axis n = (0, cos cant, -sin cant) (to starboard, canted up)
+    tx, ty, tz = prm[ip.TR_X], prm[ip.TR_Y], prm[ip.TR_Z]
+    utb = ua + qa * tz - ra * ty
+    vtb = va + ra * tx - pa * tz
+    wtb = wa + pa * ty - qa * tx
+    cc, sc = prm[ip.TR_COS_CANT], prm[ip.TR_SIN_CANT]
+    v_ax = vtb * cc - wtb * sc
+    w_in = vtb * sc + wtb * cc
+    t_tr, p_tr, lam_tr = tail_rotor_loads(v_ax, utb, w_in, u[cv.THETA0T], rho, prm)
+    fty = t_tr * cc
+    ftz = -t_tr * sc
+    fx_t = 0.0
+    fy += fty
+    fz += ftz
+    ml += ty * ftz - tz * fty
+    mm += tz * fx_t - tx * ftz
+    mn += tx * fty - ty * fx_t
+
+    # ---- fuselage and empennage (Padfield 2007 sec. 3.2.3-3.2.5)
+    f = fuselage_loads(ua, va, wa, rho, prm)
+    fx += f[0]
+    fy += f[1]
+    fz += f[2]
+    ml += f[3]
+    mm += f[4]
+    mn += f[5]
+    muz = wh / (prm[ip.MR_OMEGA] * prm[ip.MR_R])
+    f = tailplane_loads(ua, va, wa, pa, qa, ra, lam0, mu, muz, rho, prm)
+    fz += f[2]
+    mm += f[4]
+    f = fin_loads(ua, va, wa, pa, qa, ra, rho, prm)
+    fy += f[1]
+    ml += f[3]
+    mn += f[5]
+
+    # ---- rigid body, body axes (Padfield 2007 eq. 3.1-3.3)
+    m = prm[ip.MASS]
+    g = prm[ip.GRAVITY]
+    uu, vv, ww = x[cv.U], x[cv.V], x[cv.W]
+    dx[cv.U] = -(ww * q - vv * r) + fx / m - g * sth
+    dx[cv.V] = -(uu * r - ww * p) + fy / m + g * cth * sph
+    dx[cv.W] = -(vv * p - uu * q) + fz / m + g * cth * cph
+    ixx, iyy, izz, ixz = prm[ip.IXX], prm[ip.IYY], prm[ip.IZZ], prm[ip.IXZ]
+    # I_xx pdot - I_xz rdot = (I_yy - I_zz) q r + I_xz p q + L
+    # I_zz rdot - I_xz pdot = (I_xx - I_yy) p q - I_xz q r + N
+    rhs_l = (iyy - izz) * q * r + ixz * p * q + ml
+    rhs_n = (ixx - iyy) * p * q - ixz * q * r + mn
+    det = ixx * izz - ixz * ixz
+    dx[cv.P] = (izz * rhs_l + ixz * rhs_n) / det
+    dx[cv.Q] = ((izz - ixx) * r * p + ixz * (r * r - p * p) + mm) / iyy
+    dx[cv.R] = (ixz * rhs_l + ixx * rhs_n) / det
+    # Euler kinematics, 3-2-1 (Padfield 2007 eq. 3.6)
+    tth = sth / cth
+    dx[cv.PHI] = p + (q * sph + r * cph) * tth
+    dx[cv.THETA] = q * cph - r * sph
+    dx[cv.PSI] = (q * sph + r * cph) / cth
+    # NED position: v_earth = C_be^T v_body
+    dx[cv.XN] = c00 * uu + c10 * vv + c20 * ww
+    dx[cv.YE] = c01 * uu + c11 * vv + c21 * ww
+    dx[cv.ZD] = c02 * uu + c12 * vv + c22 * ww
+
+    ploss = prm[ip.TRANS_LOSS]
+    aux[cv.A_THRUST] = thrust
+    aux[cv.A_POWER_MR] = pmr
+    aux[cv.A_POWER_TR] = p_tr
+    aux[cv.A_POWER] = (pmr + p_tr) * (1.0 + ploss)
+    aux[cv.A_LAMBDA0] = lam0
+    aux[cv.A_LAMBDA0_TR] = lam_tr
+    aux[cv.A_BETA0] = b0
+    aux[cv.A_BETA1C] = b1c
+    aux[cv.A_BETA1S] = b1s
+    aux[cv.A_THRUST_TR] = t_tr
+    aux[cv.A_MU] = mu
+    aux[cv.A_CT] = ct
+    aux[cv.A_AIRSPEED] = math.sqrt(ua * ua + va * va + wa * wa)
+    aux[cv.A_HEIGHT_AGL] = height_agl
+    aux[cv.A_TORQUE] = torque
+    aux[cv.A_RHO] = rho
+
+
+@njit(cache=True, error_model="numpy")
+def check_state(x) -> int:
+    """STATUS_OK, STATUS_NONFINITE (a NaN/inf) or STATUS_DIVERGED (beyond physical bounds)."""
+    for i in range(cv.N_STATE):
+        if not math.isfinite(x[i]):
+            return cv.STATUS_NONFINITE
+    spd = math.sqrt(x[cv.U] ** 2 + x[cv.V] ** 2 + x[cv.W] ** 2)
+    if spd > MAX_SPEED_MPS:
+        return cv.STATUS_DIVERGED
+    if max(abs(x[cv.P]), abs(x[cv.Q]), abs(x[cv.R])) > MAX_RATE_RADPS:
+        return cv.STATUS_DIVERGED
+    if abs(x[cv.THETA]) > 1.5:  # Euler singularity near +-86 deg pitch
+        return cv.STATUS_DIVERGED
+    return cv.STATUS_OK
+
+
+@njit(cache=True, error_model="numpy")
+def step(x, u, wind, prm, dt, n_sub, x_out, aux) -> int:
+    """Advance ``x`` by ``n_sub`` classical RK4 steps of ``dt`` s with held controls and wind.
+
+    Writes the new state to ``x_out`` and the outputs at the new state to ``aux`` (pass an
+    empty array to skip that extra evaluation); returns a status code
+    (``conventions.STATUS_*``). On a non-OK status the integration stops and
+    ``x_out`` holds the last good state, so a diverged state is never returned.
+    """
+    n = cv.N_STATE
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    xt = np.empty(n)
+    want_aux = aux.shape[0] > 0
+    if not want_aux:
+        aux = np.empty(cv.N_AUX)
+    for i in range(n):
+        x_out[i] = x[i]
+    for _ in range(n_sub):
+        derivative(x_out, u, wind, prm, k1, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + 0.5 * dt * k1[i]
+        derivative(xt, u, wind, prm, k2, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + 0.5 * dt * k2[i]
+        derivative(xt, u, wind, prm, k3, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + dt * k3[i]
+        derivative(xt, u, wind, prm, k4, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        status = check_state(xt)
+        if status != cv.STATUS_OK:
+            derivative(x_out, u, wind, prm, k1, aux)
+            return status
+        for i in range(n):
+            x_out[i] = xt[i]
+    if want_aux:
+        derivative(x_out, u, wind, prm, k1, aux)
+    return cv.STATUS_OK
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def step_batch(x, u, wind, prm, dt, n_sub, x_out, aux, status):
+    """Batched ``step`` over rows: x (N,12), u (N,4), wind (N,6), prm (N,P) -> x_out, aux, status.
+
+    ``aux`` is (N, N_AUX), or (N, 0) to skip the outputs (one derivative evaluation fewer).
+    Each row runs exactly the code of ``step``, so a row equals its single-aircraft run.
+    """
+    for i in prange(x.shape[0]):
+        status[i] = step(x[i], u[i], wind[i], prm[i], dt, n_sub, x_out[i], aux[i])
+
+
+@njit(cache=True, error_model="numpy")
+def simulate(x0, u, wind, prm, dt, n_steps, out):
+    """Fly ``n_steps`` RK4 steps with held inputs; ``out`` (n_steps+1, 12) gets the history.
+
+    Returns the number of steps completed (fewer than ``n_steps`` if the state diverged).
+    """
+    aux = np.empty(0)
+    for i in range(cv.N_STATE):
+        out[0, i] = x0[i]
+    for k in range(n_steps):
+        s = step(out[k], u, wind, prm, dt, 1, out[k + 1], aux)
+        if s != cv.STATUS_OK:
+            return k
+    return n_steps

@@ -1,0 +1,135 @@
+"""Linearization about a trim: x_dot = A x + B u with Padfield's state and control order.
+
+States ``[u w q theta v p phi r]``, controls ``[theta0 theta1s theta1c theta0T]`` (SI units,
+rad), rotor states quasi-steady, as in Padfield (2007) Appendix 4B tables. Derivatives by
+central differences of the nonlinear model's state derivative.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import conventions as cv
+from .aircraft import Aircraft, load_aircraft
+from .dynamics import derivative
+from .trim import TrimResult
+
+LIN_STATE_NAMES = ("u", "w", "q", "theta", "v", "p", "phi", "r")
+LIN_STATE_INDEX = (cv.U, cv.W, cv.Q, cv.THETA, cv.V, cv.P, cv.PHI, cv.R)
+LIN_CONTROL_NAMES = cv.CONTROL_NAMES
+# perturbation sizes: velocities (m/s), rates (rad/s), angles (rad), controls (rad)
+_STEP = {cv.U: 1e-3, cv.W: 1e-3, cv.V: 1e-3, cv.P: 1e-4, cv.Q: 1e-4, cv.R: 1e-4,
+         cv.THETA: 1e-4, cv.PHI: 1e-4}
+_STEP_U = 1e-5
+_LONG = (0, 1, 2, 3)
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """x_dot = A x + B u about ``trim`` (states ``state_names``, inputs ``control_names``)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    trim: TrimResult
+    state_names: tuple[str, ...] = LIN_STATE_NAMES
+    control_names: tuple[str, ...] = LIN_CONTROL_NAMES
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        return np.linalg.eigvals(self.A)
+
+    def modes(self) -> list[dict]:
+        """Eigenvalues with mode names (Padfield 2007 sec. 4.3), sorted by real part.
+
+        One entry per real root and per complex pair: name, eigenvalue (complex, the one with
+        positive imaginary part for a pair), natural frequency (rad/s), damping ratio, period
+        (s, oscillatory modes), time to half (stable) or double amplitude (s), stable.
+        Names come from the eigenvector: the largest state component for real roots; for
+        oscillations the longitudinal share (u, w, q, theta against v, p, phi, r). Of the slow
+        (< 1 rad/s) pairs the most longitudinal one is the phugoid.
+        """
+        lam, vec = np.linalg.eig(self.A)
+        mag = np.abs(vec)
+        entries = []
+        pairs = []
+        for i in range(lam.size):
+            ev = lam[i]
+            if ev.imag < -1e-9:
+                continue  # keep one of each complex pair
+            part = mag[:, i] / max(mag[:, i].sum(), 1e-300)
+            long_share = float(part[list(_LONG)].sum())
+            if ev.imag > 1e-9:
+                name = None
+                if abs(ev.imag) >= 1.0:
+                    name = "short period" if long_share >= 0.5 else "dutch roll"
+                else:
+                    pairs.append((long_share, len(entries)))
+            else:
+                dom = LIN_STATE_NAMES[int(np.argmax(mag[:, i]))]
+                name = {
+                    "p": "roll subsidence", "q": "pitch subsidence", "theta": "pitch subsidence",
+                    "w": "heave subsidence", "r": "yaw subsidence", "phi": "spiral", "v": "spiral",
+                    "u": "speed divergence" if ev.real > 0 else "speed subsidence",
+                }[dom]
+            entries.append([name, complex(ev)])
+        lateral = "lateral oscillation" if self.trim.speed_kt < 30.0 else "dutch roll"
+        for rank, (_, k) in enumerate(sorted(pairs, reverse=True)):
+            entries[k][0] = "phugoid" if rank == 0 else lateral
+        out: list[dict] = []
+        for name, ev in sorted(entries, key=lambda e: e[1].real):
+            wn = abs(ev)
+            out.append({
+                "name": name,
+                "eigenvalue": ev,
+                "frequency_rad_s": float(wn),
+                "damping_ratio": float(-ev.real / wn) if wn > 0 else 1.0,
+                "period_s": float(2 * math.pi / abs(ev.imag)) if abs(ev.imag) > 1e-9 else math.inf,
+                "time_to_half_or_double_s": float(math.log(2) / abs(ev.real)) if ev.real != 0 else math.inf,
+                "stable": bool(ev.real < 0),
+            })
+        return out
+
+    def mode(self, name: str) -> dict:
+        """The first mode called ``name`` (KeyError naming the available ones if none)."""
+        for m in self.modes():
+            if m["name"] == name:
+                return m
+        raise KeyError(f"no mode {name!r}; modes are {[m['name'] for m in self.modes()]}")
+
+
+def linearize(aircraft: "Aircraft | str", trim_result: TrimResult) -> LinearModel:
+    """Central-difference Jacobians of the 8 rigid-body states about a trim (quasi-steady rotor)."""
+    ac = load_aircraft(aircraft)
+    if ac.name != trim_result.aircraft:
+        raise ValueError(f"aircraft={ac.name!r} does not match the trim's aircraft {trim_result.aircraft!r}")
+    x0 = trim_result.state
+    u0 = trim_result.control_vector
+    wind = trim_result.wind
+    prm = trim_result.params
+    dxp = np.empty(cv.N_STATE)
+    dxm = np.empty(cv.N_STATE)
+    aux = np.empty(cv.N_AUX)
+    idx = list(LIN_STATE_INDEX)
+    a = np.empty((8, 8))
+    b = np.empty((8, 4))
+    for j, sj in enumerate(LIN_STATE_INDEX):
+        h = _STEP[sj]
+        xp = x0.copy()
+        xm = x0.copy()
+        xp[sj] += h
+        xm[sj] -= h
+        derivative(xp, u0, wind, prm, dxp, aux)
+        derivative(xm, u0, wind, prm, dxm, aux)
+        a[:, j] = (dxp[idx] - dxm[idx]) / (2 * h)
+    for j in range(4):
+        up = u0.copy()
+        um = u0.copy()
+        up[j] += _STEP_U
+        um[j] -= _STEP_U
+        derivative(x0, up, wind, prm, dxp, aux)
+        derivative(x0, um, wind, prm, dxm, aux)
+        b[:, j] = (dxp[idx] - dxm[idx]) / (2 * _STEP_U)
+    return LinearModel(A=a, B=b, trim=trim_result)

@@ -1,0 +1,378 @@
+"""Main and tail rotor: blade element theory, uniform inflow, quasi-steady flapping.
+
+The rotor model of heligym, in one file (the closed-form blade-element integrals it calls are
+generated into ``_rotor_bet.py`` by ``scripts/derive_rotor.py``). Follows Padfield, *Helicopter
+Flight Dynamics* 2nd ed. (2007), sec. 3.2.1 (Helisim), and Venkatesan, *Helicopter Dynamics*
+(2015), ch. 2-4:
+
+* blade element theory with linear twist, constant lift slope, profile drag
+  ``delta = delta0 + delta2 CT^2`` (Padfield eq. 3.71), no tip loss, no reverse flow;
+* uniform induced inflow from momentum theory, Glauert's form in forward flight (Padfield
+  eq. 3.57), plus the longitudinal first-harmonic inflow of the skewed wake (Pitt & Peters
+  1981), with the empirical vortex-ring/turbulent-wake curve of Leishman (2006, eq. 2.165)
+  in near-axial descent and Cheeseman-Bennett ground effect (ARC R&M 3021, 1955);
+* first-harmonic flapping of a rigid centre-spring blade (hub spring for hingeless rotors; the
+  equivalent spring of a hinge offset for articulated rotors), by harmonic balance in hub-wind
+  axes, including the body rates ``p, q`` (Padfield eq. 3.50-3.52; Venkatesan ch. 4);
+* hub forces from the flapped-blade resolution of the blade loads, hub moments from the spring,
+  torque and power from the in-plane loads.
+
+Everything is numba-compiled and works on scalars: no allocation on the hot path.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from . import params as ip
+from ._rotor_bet import flap_system, hub_coefficients, thrust_coefficient
+
+# Leishman, Principles of Helicopter Aerodynamics, 2nd ed. (2006), eq. 2.165: empirical induced
+# velocity in the vortex-ring state, v_i/v_h = k + k1 x + k2 x^2 + k3 x^3 + k4 x^4 with
+# x = V_c/v_h in -2 <= x <= 0 (k = 1 for an ideal rotor).
+_VRS_K = (1.0, -1.125, -1.372, -1.718, -0.655)
+# The polynomial gives 1.026 at x = -2 where the windmill-brake branch gives 1.0; a linear term
+# +0.013 x (0 at x = 0, -0.026 at x = -2) makes the curve continuous at both ends.
+_VRS_P2 = 1.0 + 2.0 * 1.125 - 4.0 * 1.372 + 8.0 * 1.718 - 16.0 * 0.655
+_VRS_C = (_VRS_P2 - 1.0) / 2.0
+# descent ratio -V_c/v_h over which the empirical curve is blended in from momentum theory
+VRS_ONSET = 0.5
+
+
+@njit(cache=True, error_model="numpy")
+def axial_inflow_ratio(x: float) -> float:
+    """v_i / v_h in axial flight at climb ratio x = V_c / v_h (climb positive), all states.
+
+    Momentum theory for climb (Venkatesan 2015 sec. 2.3) and the windmill-brake state, the
+    Leishman (2006) eq. 2.165 curve between (vortex ring, turbulent wake).
+    """
+    if x >= 0.0:
+        return -0.5 * x + math.sqrt(0.25 * x * x + 1.0)
+    if x <= -2.0:
+        return -0.5 * x - math.sqrt(0.25 * x * x - 1.0)
+    k0, k1, k2, k3, k4 = _VRS_K
+    return k0 + x * (k1 + x * (k2 + x * (k3 + x * k4))) + _VRS_C * x
+
+
+@njit(cache=True, error_model="numpy")
+def momentum_axial_ratio(x: float) -> float:
+    """Normal-working-state root of momentum theory, v_i/v_h = -x/2 + sqrt(x^2/4 + 1)."""
+    return -0.5 * x + math.sqrt(0.25 * x * x + 1.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _glauert_f(x: float, ct0: float, kct: float, mu: float, muz: float, kg: float) -> float:
+    d = x - muz
+    return 2.0 * x * math.sqrt(mu * mu + d * d) - kct * (ct0 - 0.5 * (kg * x - muz))
+
+
+@njit(cache=True, error_model="numpy")
+def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float) -> float:
+    """Momentum inflow x >= 0 with 2 x sqrt(mu^2 + (x - muz)^2) = CT(kg x); returns kg x.
+
+    CT(lambda0) = kct (ct0 - (lambda0 - muz)/2) is the blade-element thrust (linear in the
+    inflow); the disc sees the induced inflow lambda0 = kg x, x the out-of-ground-effect
+    momentum value (kg = 1 away from the ground). Safeguarded Newton in a bracket (Padfield
+    2007 sec. 3.2.1 uses Newton on the same equation); requires CT(0) >= 0. Above
+    x = max(0, muz) the residual is convex and increasing, so when it is <= 0 there the root in
+    [max(0, muz), inf) is unique (the normal working state); otherwise the root lies in
+    (0, muz) (flow up through the disc) and Newton starts from its upper end.
+    """
+    lo = max(0.0, muz)
+    f_lo = _glauert_f(lo, ct0, kct, mu, muz, kg)
+    if f_lo <= 0.0:
+        ct_lo = kct * (ct0 - 0.5 * (kg * lo - muz))
+        hi = lo + math.sqrt(0.5 * max(ct_lo, 0.0)) + 1e-9
+    else:
+        hi = lo
+        lo = 0.0
+    x = hi
+    for _ in range(100):
+        d = x - muz
+        s = math.sqrt(mu * mu + d * d)
+        f = 2.0 * x * s - kct * (ct0 - 0.5 * (kg * x - muz))
+        if f > 0.0:
+            hi = x
+        else:
+            lo = x
+        df = 2.0 * s + 2.0 * x * d / max(s, 1e-12) + 0.5 * kg * kct
+        xn = x - f / df if df > 0.0 else 0.5 * (lo + hi)
+        if not lo < xn < hi:
+            xn = 0.5 * (lo + hi)
+        if abs(xn - x) < 1e-14 or hi - lo < 1e-14:
+            return kg * xn
+        x = xn
+    return kg * x
+
+
+@njit(cache=True, error_model="numpy")
+def empirical_axial_ratio(x: float) -> float:
+    """v_i/v_h used in near-axial descent: momentum theory blended into ``axial_inflow_ratio``.
+
+    The Leishman curve replaces momentum theory by a smoothstep over 0 > x > -VRS_ONSET, so
+    that at hover and in slow descent the inflow and its slope are momentum theory's (the
+    empirical curve is a fit to the vortex-ring region, not to the slope at x = 0).
+    """
+    if x >= 0.0:
+        return momentum_axial_ratio(x)
+    t = min(-x / VRS_ONSET, 1.0)
+    w = t * t * (3.0 - 2.0 * t)
+    return (1.0 - w) * momentum_axial_ratio(x) + w * axial_inflow_ratio(x)
+
+
+@njit(cache=True, error_model="numpy")
+def _axial_empirical_root(ct0: float, kct: float, muz: float, kg: float) -> float:
+    """lambda0 with lambda0 = kg lambda_h f(-muz/lambda_h), lambda_h = sqrt(CT(lambda0)/2).
+
+    The right side increases with the thrust (f - x f' > 0 on every branch), and CT decreases
+    with lambda0, so the residual is increasing and the root unique: bracketed
+    Illinois-secant on [0, lambda_max), CT(lambda_max) = 0. Requires muz > 0, CT(0) > 0.
+    """
+    ct = kct * (ct0 + 0.5 * muz)
+    lh = math.sqrt(0.5 * ct)
+    # upper bound: CT(lambda_max) = 0, and lambda0 <= 2 kg lambda_h(0) since the empirical
+    # ratio stays below 2 and lambda_h decreases with lambda0
+    lo, hi = 0.0, min(2.0 * ct0 + muz, 2.0 * kg * lh)
+    f_lo = -kg * lh * empirical_axial_ratio(-muz / lh)
+    ct_hi = kct * (ct0 - 0.5 * (hi - muz))
+    f_hi = hi
+    if ct_hi > 0.0:
+        lh_hi = math.sqrt(0.5 * ct_hi)
+        f_hi = hi - kg * lh_hi * empirical_axial_ratio(-muz / lh_hi)
+    x = hi
+    side = 0
+    for _ in range(100):
+        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        ct = kct * (ct0 - 0.5 * (x - muz))
+        if ct <= 0.0:
+            f = x
+        else:
+            lh = math.sqrt(0.5 * ct)
+            f = x - kg * lh * empirical_axial_ratio(-muz / lh)
+        if f > 0.0:
+            hi, f_hi = x, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        else:
+            lo, f_lo = x, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        if hi - lo < 1e-14 or abs(f) < 1e-15:
+            break
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def solve_inflow(
+    ct0: float, kct: float, mu: float, muz: float, height_over_r: float, ground_effect: float
+) -> float:
+    """Uniform induced inflow ratio lambda0 (positive down) for any flight state.
+
+    ``ct0, kct`` give the blade-element thrust CT = kct (ct0 - (lambda0 - muz)/2) (``kct`` =
+    sigma a / 2, ``ct0`` the inflow-free part). ``height_over_r`` is the hub height above ground
+    over R (only used when ``ground_effect`` > 0).
+
+    1. Glauert/momentum: lambda0 = CT / (2 sqrt(mu^2 + (lambda0 - muz)^2)) (Padfield 2007
+       eq. 3.57), solved by safeguarded Newton.
+    2. Ground effect, Cheeseman & Bennett (1955): the induced velocity at the disc is the
+       momentum value times kG = 1 - (R/4z)^2 / (1 + (mu/lambda_h)^2); z/R is clipped at 0.5
+       (documented), i.e. kG >= 0.75.
+    3. Vortex ring: in near-axial descent the inflow follows the Leishman (2006) empirical
+       curve (``empirical_axial_ratio``), solved consistently with the blade-element thrust.
+       Glauert's equation can have several roots only for mu < muz / (2 sqrt 2) (its
+       left side is then not monotone); there the empirical value is used alone, and it is
+       blended into the Glauert root by a smoothstep in mu/muz up to mu = muz / sqrt 2. Each
+       piece is continuous and single-valued, so the inflow never jumps; edgewise speed is
+       neglected inside the near-axial cone.
+    Negative thrust is handled by the symmetry lambda0(-CT, -muz) = -lambda0(CT, muz).
+    """
+    sign = 1.0
+    if kct * (ct0 + 0.5 * muz) < 0.0:  # CT at lambda0 = 0 negative: mirror the problem
+        sign = -1.0
+        ct0 = -ct0
+        muz = -muz
+    ct_est = max(kct * (ct0 + 0.5 * muz), 1e-12)
+    lam_h0 = math.sqrt(0.5 * ct_est)
+    kg = 1.0
+    if ground_effect > 0.0:
+        zr = max(height_over_r, 0.5)
+        g = 1.0 / (16.0 * zr * zr)
+        kg = 1.0 - ground_effect * g / (1.0 + (mu / lam_h0) ** 2)
+    w = 0.0
+    if muz > 0.0:
+        # t = 0 at mu = muz/(2 sqrt 2) (fold limit), 1 at mu = muz/sqrt 2
+        t = min(max((mu * 2.0 * math.sqrt(2.0) / muz - 1.0), 0.0), 1.0)
+        w = 1.0 - t * t * (3.0 - 2.0 * t)
+    lam = 0.0
+    if w < 1.0:
+        lam = _glauert_root(ct0, kct, mu, muz, kg)
+    if w > 0.0:
+        lam = (1.0 - w) * lam + w * _axial_empirical_root(ct0, kct, muz, kg)
+    return sign * lam
+
+
+@njit(cache=True, error_model="numpy")
+def skew_inflow_gain(mu: float, lam: float) -> float:
+    """lambda1c / lambda0 of the skewed wake: (15 pi / 32) tan(chi / 2), tan(chi) = mu / lam.
+
+    Pitt & Peters (1981), quasi-steady limit of their dynamic inflow (the Coleman, Feingold &
+    Stempin 1945 form); Padfield 2007 sec. 3.2.1 uses the same first-harmonic inflow. More
+    inflow at the rear of the disc (psi = 0). For upflow (lam < 0, chi > 90 deg) tan(chi/2) is
+    replaced by sin(chi), equal at 90 deg and zero in axial upflow, so the gain stays bounded.
+    """
+    s = math.sqrt(mu * mu + lam * lam)
+    if s < 1e-12:
+        return 0.0
+    if lam >= 0.0:
+        t = mu / (s + lam)
+    else:
+        t = mu / s
+    return 15.0 * math.pi / 32.0 * t
+
+
+@njit(cache=True, error_model="numpy")
+def _solve3(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2):
+    """Cramer's rule for a 3x3 linear system."""
+    c00 = a11 * a22 - a12 * a21
+    c01 = a12 * a20 - a10 * a22
+    c02 = a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    x0 = (r0 * c00 + a01 * (a12 * r2 - r1 * a22) + a02 * (r1 * a21 - a11 * r2)) / det
+    x1 = (a00 * (r1 * a22 - a12 * r2) + r0 * c01 + a02 * (a10 * r2 - r1 * a20)) / det
+    x2 = (a00 * (a11 * r2 - r1 * a21) + a01 * (r1 * a20 - a10 * r2) + r0 * c02) / det
+    return x0, x1, x2
+
+
+@njit(cache=True, error_model="numpy")
+def main_rotor_loads(
+    uh: float,
+    vh: float,
+    wh: float,
+    ph: float,
+    qh: float,
+    theta0: float,
+    theta1s: float,
+    theta1c: float,
+    rho: float,
+    height_over_r: float,
+    prm,
+):
+    """Quasi-steady main rotor loads in hub (shaft) axes.
+
+    Inputs: air-relative hub velocity (m/s) and body rates (rad/s) in hub axes (x forward in the
+    disc plane, z down the shaft), controls (rad) in hub axes, air density, hub height over R.
+    Returns (X, Y, Z, L, M, N) in hub axes at the hub (N, N m; Z = -thrust, N includes the
+    torque reaction on the fuselage), then thrust (N), shaft power (W), torque (N m), lambda0,
+    beta0, beta1c, beta1s (hub axes, rad), mu, CT.
+    """
+    rr = prm[ip.MR_R]
+    om = prm[ip.MR_OMEGA]
+    vt = om * rr
+    sigma = prm[ip.MR_SIGMA]
+    a0 = prm[ip.MR_A0]
+    twist = prm[ip.MR_TWIST]
+    ibeta = prm[ip.MR_IBETA]
+    kbeta = prm[ip.MR_KBETA]
+    nb = prm[ip.MR_NB]
+    # Padfield 2007 eq. 3.40: lambda_beta^2 = 1 + K_beta / (I_beta Omega^2); Lock number
+    # gamma = rho c a R^4 / I_beta (Venkatesan 2015 eq. 4.12).
+    lb2 = 1.0 + kbeta / (ibeta * om * om)
+    gam = rho * prm[ip.MR_CHORD] * a0 * rr**4 / ibeta
+    # hub-wind axes (Padfield 2007 eq. 3.45): rotate about the shaft by the sideslip psi_w
+    vin = math.sqrt(uh * uh + vh * vh)
+    if vin > 1e-9:
+        cw, sw = uh / vin, vh / vin
+    else:
+        cw, sw = 1.0, 0.0
+    mu = vin / vt
+    muz = wh / vt
+    pb = (ph * cw + qh * sw) / om
+    qb = (-ph * sw + qh * cw) / om
+    th1c_w = theta1c * cw - theta1s * sw
+    th1s_w = theta1s * cw + theta1c * sw
+    kct = 0.5 * sigma * a0
+    # CT/(sigma a/2) with zero total inflow; CT is linear in lam = lambda0 - muz
+    ct0 = thrust_coefficient(mu, 0.0, theta0, twist, th1s_w, pb)
+    lam0 = solve_inflow(ct0, kct, mu, muz, height_over_r, prm[ip.GROUND_EFFECT])
+    lam = lam0 - muz
+    lam1c = lam0 * skew_inflow_gain(mu, lam)
+    # flapping: harmonic balance, Padfield 2007 eq. 3.50-3.52 (3x3 linear system)
+    a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2 = flap_system(
+        mu, lam, lam1c, theta0, twist, th1c_w, th1s_w, pb, qb, lb2, gam
+    )
+    b0, b1c_w, b1s_w = _solve3(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2)
+    ct = kct * (ct0 - 0.5 * lam)
+    # Padfield 2007 eq. 3.71: profile drag delta = delta0 + delta2 CT^2
+    dla = (prm[ip.MR_DELTA0] + prm[ip.MR_DELTA2] * ct * ct) / a0
+    _, cx, cy, cq = hub_coefficients(
+        mu, lam, lam1c, theta0, twist, th1c_w, th1s_w, pb, qb, b0, b1c_w, b1s_w, dla
+    )
+    area = math.pi * rr * rr
+    fscale = rho * area * vt * vt * kct
+    thrust = fscale * (ct0 - 0.5 * lam)
+    xw = fscale * cx
+    yw = fscale * cy
+    # induced power factor kappa on the induced part of the torque (1 = ideal momentum)
+    torque = fscale * rr * (cq + (prm[ip.MR_KTIP] - 1.0) * lam0 * (ct0 - 0.5 * lam))
+    # hub spring moment (Padfield 2007 eq. 3.75): L = -Nb/2 K_beta beta1s, M = -Nb/2 K_beta beta1c
+    lw = -0.5 * nb * kbeta * b1s_w
+    mw = -0.5 * nb * kbeta * b1c_w
+    # back from hub-wind to hub axes (rotation by -psi_w)
+    x = xw * cw - yw * sw
+    y = xw * sw + yw * cw
+    lh = lw * cw - mw * sw
+    mh = lw * sw + mw * cw
+    b1c = b1c_w * cw + b1s_w * sw
+    b1s = b1s_w * cw - b1c_w * sw
+    power = torque * om
+    return x, y, -thrust, lh, mh, torque, thrust, power, torque, lam0, b0, b1c, b1s, mu, ct
+
+
+@njit(cache=True, error_model="numpy")
+def tail_rotor_loads(u_ax: float, v_inplane: float, w_inplane: float, theta0t: float, rho: float, prm):
+    """Tail rotor thrust (N, along its thrust axis), shaft power (W), lambda0.
+
+    ``u_ax``: air-relative hub velocity along the thrust axis (m/s); ``v_inplane, w_inplane``:
+    the in-plane components. Same blade element and inflow model as the main rotor with no
+    flapping except the delta-3 coupling on the coning (Padfield 2007 sec. 3.2.2):
+    theta_eff = theta0T - tan(delta3) beta0T. Fin blockage multiplies the thrust (Padfield
+    2007 eq. 3.108, blockage factor).
+    """
+    rr = prm[ip.TR_R]
+    om = prm[ip.TR_OMEGA]
+    vt = om * rr
+    sigma = prm[ip.TR_SIGMA]
+    a0 = prm[ip.TR_A0]
+    twist = prm[ip.TR_TWIST]
+    mu = math.sqrt(v_inplane * v_inplane + w_inplane * w_inplane) / vt
+    muz = -u_ax / vt  # velocity along the thrust axis reduces the inflow, like a climb
+    mu2 = mu * mu
+    # coning of a teetering/articulated blade, Padfield 2007 eq. 3.50 with lambda_beta = 1:
+    # beta0 = gamma [theta (1+mu^2)/8 + twist (1/10 + mu^2/12) - lam/6]; theta_eff = theta -
+    # k3 beta0 solved for theta_eff, keeping CT linear in the inflow.
+    k3g = prm[ip.TR_TAN_DELTA3] * prm[ip.TR_LOCK] * rho / 1.225
+    den = 1.0 + k3g * (1.0 + mu2) / 8.0
+    # CT/(sigma a/2) = theta (1/3 + mu^2/2) + twist (1 + mu^2)/4 - lam/2  (Padfield eq. 3.62)
+    th_a = (theta0t - k3g * twist * (0.1 + mu2 / 12.0)) / den  # theta_eff at lam = 0
+    th_b = (k3g / 6.0) / den  # d theta_eff / d lam
+    kct = 0.5 * sigma * a0
+    c_th = 1.0 / 3.0 + 0.5 * mu2
+    ct0 = th_a * c_th + twist * (1.0 + mu2) / 4.0
+    # CT/(kct) = ct0 + (th_b c_th - 1/2) lam : rewrite as an effective kct' (ct0' - lam/2)
+    slope = 0.5 - th_b * c_th
+    kct_e = kct * 2.0 * slope
+    ct0_e = ct0 / (2.0 * slope)
+    lam0 = solve_inflow(ct0_e, kct_e, mu, muz, 1e3, 0.0)
+    lam = lam0 - muz
+    ct = kct_e * (ct0_e - 0.5 * lam)
+    area = math.pi * rr * rr
+    thrust = rho * area * vt * vt * ct * (1.0 - prm[ip.TR_BLOCKAGE])
+    delta = prm[ip.TR_DELTA0] + prm[ip.TR_DELTA2] * ct * ct
+    # torque: induced lam*CT plus profile sigma delta/8 (1 + 3 mu^2) (Venkatesan 2015 eq. 3.86)
+    cq = lam * ct + sigma * delta / 8.0 * (1.0 + 3.0 * mu2)
+    power = rho * area * vt**3 * cq
+    return thrust, power, lam0

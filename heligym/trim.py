@@ -1,0 +1,281 @@
+"""Trim: the controls and attitude for steady straight flight (Padfield 2007 sec. 4.2).
+
+Solves the six force and moment balances (body accelerations zero) for the four controls and
+the pitch and roll attitude; with forward speed a seventh unknown, the track angle relative to
+the heading, meets the requested sideslip. Rotor states (inflow, flapping) are quasi-steady and
+solved inside every evaluation. Newton-type solve by ``scipy.optimize.root`` (MINPACK hybrd),
+warm-started, with continuation from hover when a direct solve fails.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+from scipy.optimize import root
+
+from . import conventions as cv
+from .aircraft import Aircraft, load_aircraft, pack_params
+from .atmosphere import check_altitude
+from .dynamics import derivative
+
+RESIDUAL_TOL = 1e-6  # converged if the largest body acceleration is below this (m/s^2, rad/s^2)
+
+
+class TrimError(ValueError):
+    """No trim exists within the model's limits; the message says which limit."""
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """A trimmed flight condition. SI units and radians; ``_deg``/``_kt`` names at the edges."""
+
+    aircraft: str
+    speed_kt: float
+    climb_rate_mps: float
+    altitude_m: float
+    sideslip_deg: float
+    controls: Mapping[str, float]
+    control_vector: np.ndarray
+    pitch: float
+    roll: float
+    track: float
+    state: np.ndarray
+    wind: np.ndarray
+    params: np.ndarray
+    power_W: float
+    power_main_rotor_W: float
+    power_tail_rotor_W: float
+    residual: float  # largest absolute residual (m/s^2, rad/s^2; sideslip constraint scaled)
+    residual_vector: np.ndarray  # body accelerations du, dv, dw, dp, dq, dr at the trim
+    converged: bool
+    outputs: Mapping[str, float]
+    iterations: int
+    solve_time_s: float
+    state_names: tuple[str, ...] = field(default=cv.STATE_NAMES)
+
+    @property
+    def controls_deg(self) -> dict[str, float]:
+        return {k: math.degrees(v) for k, v in self.controls.items()}
+
+    def summary(self) -> dict[str, float]:
+        """Flat dict for tables and JSON (degrees and kW at this edge)."""
+        d = {"speed_kt": self.speed_kt, "climb_rate_mps": self.climb_rate_mps,
+             "altitude_m": self.altitude_m, "sideslip_deg": self.sideslip_deg}
+        d.update({f"{k}_deg": v for k, v in self.controls_deg.items()})
+        d.update({
+            "pitch_deg": math.degrees(self.pitch), "roll_deg": math.degrees(self.roll),
+            "power_kW": self.power_W / 1e3, "power_main_rotor_kW": self.power_main_rotor_W / 1e3,
+            "power_tail_rotor_kW": self.power_tail_rotor_W / 1e3,
+            "beta0_deg": math.degrees(self.outputs["beta0"]),
+            "beta1c_deg": math.degrees(self.outputs["beta1c"]),
+            "beta1s_deg": math.degrees(self.outputs["beta1s"]),
+            "lambda0": self.outputs["lambda0"], "mu": self.outputs["mu"],
+            "residual": self.residual,
+        })
+        return d
+
+
+def _state_from_unknowns(y, v_h, vc, sideslip, heading, altitude, wind_ned, with_track):
+    """Full state (12,) for unknowns y = [controls(4), theta, phi, (track)]."""
+    theta, phi = y[4], y[5]
+    track = y[6] if with_track and len(y) > 6 else 0.0
+    v_air = np.array([v_h * math.cos(heading + track), v_h * math.sin(heading + track), -vc])
+    c = cv.dcm(phi, theta, heading)
+    x = np.zeros(cv.N_STATE)
+    x[cv.U:cv.W + 1] = c @ (v_air + wind_ned)
+    x[cv.PHI], x[cv.THETA], x[cv.PSI] = phi, theta, heading
+    x[cv.ZD] = -altitude
+    return x
+
+
+def _describe_limits(ac: Aircraft, y: np.ndarray, speed_kt: float) -> str:
+    """Text naming controls outside their range at a trim point (empty if none)."""
+    rng = ac.control_ranges
+    out = []
+    for i, name in enumerate(cv.CONTROL_NAMES):
+        lo, hi = rng[i]
+        if not lo <= y[i] <= hi:
+            out.append(f"{name} = {math.degrees(y[i]):.1f} deg outside [{math.degrees(lo):.1f}, "
+                       f"{math.degrees(hi):.1f}] deg")
+    return (", where " + "; ".join(out)) if out else ""
+
+
+def _initial_guess(ac: Aircraft) -> np.ndarray:
+    """Hover guess from momentum + blade element theory (Venkatesan 2015 eq. 2.61)."""
+    mr = ac["main_rotor"]
+    rr, om = mr["radius_m"], mr["omega_rad_s"]
+    area = math.pi * rr * rr
+    ct = ac.mass_kg * 9.81 / (1.225 * area * (om * rr) ** 2)
+    lam = math.sqrt(ct / 2.0)
+    sa = ac.solidity * mr["lift_slope_per_rad"]
+    theta0 = 3.0 * (2.0 * ct / sa + lam / 2.0 - mr["twist_rad"] / 4.0)
+    return np.array([theta0, 0.0, 0.0, 0.15, 0.03, -0.02, 0.0])
+
+
+def trim(
+    aircraft: "Aircraft | str",
+    speed_kt: float = 0.0,
+    climb_rate_mps: float = 0.0,
+    altitude_m: float = 0.0,
+    sideslip_deg: float = 0.0,
+    heading_deg: float = 0.0,
+    wind_ned_mps: Sequence[float] | None = None,
+    height_agl_m: float | None = None,
+    ground_effect: bool = True,
+    initial: "TrimResult | np.ndarray | None" = None,
+    check_limits: bool = True,
+) -> TrimResult:
+    """Trim ``aircraft`` in steady straight flight.
+
+    ``speed_kt``: horizontal true airspeed (kt); ``climb_rate_mps``: rate of climb through the
+    air (m/s, negative descends); ``altitude_m``: c.g. altitude above sea level (ISA);
+    ``sideslip_deg``: air sideslip angle (deg); ``wind_ned_mps``: steady wind (air velocity over
+    the ground, NED, m/s), so the ground speed is airspeed + wind; ``height_agl_m``: c.g. height
+    above ground (None: ground far below, no ground effect). ``initial``: a previous result or
+    unknown vector to warm-start from. Raises ``TrimError`` naming the limit if the condition
+    cannot be trimmed (solver failure, control out of range, power above the installed power).
+    """
+    t0 = time.perf_counter()
+    ac = load_aircraft(aircraft)
+    for name, val in (("speed_kt", speed_kt), ("climb_rate_mps", climb_rate_mps),
+                      ("sideslip_deg", sideslip_deg), ("heading_deg", heading_deg)):
+        if not math.isfinite(float(val)):
+            raise ValueError(f"{name}={val!r} must be finite")
+    if speed_kt < 0.0:
+        raise ValueError(f"speed_kt={speed_kt!r} must be >= 0 (use heading_deg for direction)")
+    if abs(sideslip_deg) >= 90.0:
+        raise ValueError(f"sideslip_deg={sideslip_deg!r} must be within (-90, 90)")
+    altitude = check_altitude(altitude_m)
+    if height_agl_m is None:
+        ground_alt = altitude - 1.0e4
+    else:
+        if not math.isfinite(height_agl_m) or height_agl_m <= 0.0:
+            raise ValueError(f"height_agl_m={height_agl_m!r} must be positive")
+        ground_alt = altitude - float(height_agl_m)
+    prm = pack_params(ac, ground_altitude_m=ground_alt, ground_effect=ground_effect)
+    wind_ned = np.zeros(3) if wind_ned_mps is None else np.asarray(wind_ned_mps, dtype=float)
+    if wind_ned.shape != (3,) or not np.all(np.isfinite(wind_ned)):
+        raise ValueError(f"wind_ned_mps={wind_ned_mps!r} must be 3 finite numbers (m/s)")
+    wind = np.zeros(cv.N_WIND)
+    wind[:3] = wind_ned
+    v_h = speed_kt * cv.KT_TO_MPS
+    vc = float(climb_rate_mps)
+    beta = math.radians(sideslip_deg)
+    heading = math.radians(heading_deg)
+    with_track = v_h > 0.5
+    dx = np.empty(cv.N_STATE)
+    aux = np.empty(cv.N_AUX)
+
+    def make_residual(vh: float, track: bool):
+        vt = math.hypot(vh, vc)
+
+        def residual(y: np.ndarray) -> np.ndarray:
+            x = _state_from_unknowns(y, vh, vc, beta, heading, altitude, wind_ned, track)
+            derivative(x, y[:4], wind, prm, dx, aux)
+            res = dx[:6].copy()
+            if track:
+                # sideslip constraint: body air-relative v = V sin(beta)
+                c = cv.dcm(y[5], y[4], heading)
+                va = x[cv.V] - (c[1] @ wind_ned)
+                res = np.append(res, (va - vt * math.sin(beta)) / max(vt, 1.0))
+            return res
+
+        return residual
+
+    n = 7 if with_track else 6
+    if initial is None:
+        y0 = _initial_guess(ac)
+    elif isinstance(initial, TrimResult):
+        y0 = np.concatenate([initial.control_vector, [initial.pitch, initial.roll, initial.track]])
+    else:
+        y0 = np.asarray(initial, dtype=float).copy()
+        if y0.size == 6:
+            y0 = np.append(y0, 0.0)
+    nfev = 0
+    reached_kt = None
+
+    def solve(vh: float, y_start: np.ndarray):
+        nonlocal nfev
+        track = vh > 0.5
+        m = 7 if track else 6
+        fun = make_residual(vh, track)
+        sol = root(fun, y_start[:m], method="hybr", options={"xtol": 1e-12, "maxfev": 400})
+        nfev += int(sol.nfev)
+        y_full = np.append(sol.x, 0.0) if m == 6 else sol.x
+        return y_full, float(np.max(np.abs(fun(sol.x))))
+
+    y, res_max = solve(v_h, y0)
+    if not res_max < RESIDUAL_TOL and v_h > 1.0:
+        # continuation in speed from hover (same climb rate, sideslip and wind), 5 kt steps
+        guess = _initial_guess(ac)
+        steps = max(2, int(math.ceil(speed_kt / 5.0)))
+        for k in range(steps + 1):
+            trial, res_k = solve(v_h * k / steps, guess)
+            if not res_k < RESIDUAL_TOL:
+                break
+            guess, reached_kt = trial, speed_kt * k / steps
+        y, res_max = solve(v_h, guess)
+    y = y[:n]
+    x = _state_from_unknowns(y, v_h, vc, beta, heading, altitude, wind_ned, with_track)
+    derivative(x, y[:4], wind, prm, dx, aux)
+    res_vec = dx[:6].copy()
+    converged = bool(res_max < RESIDUAL_TOL and np.all(np.isfinite(y)))
+    track = float(y[6]) if with_track else 0.0
+    if not converged:
+        where = ""
+        if reached_kt is not None:
+            # describe the last trimmable point of the continuation: which limit is near
+            last = _describe_limits(ac, guess, reached_kt)
+            where = f"; continuation from hover trimmed up to {reached_kt:.0f} kt{last}"
+        raise TrimError(
+            f"trim did not converge for {ac.name} at speed_kt={speed_kt}, climb_rate_mps="
+            f"{climb_rate_mps}, altitude_m={altitude_m}: largest residual {res_max:.3g} "
+            f"(tolerance {RESIDUAL_TOL:g}){where}"
+        )
+    controls = dict(zip(cv.CONTROL_NAMES, (float(v) for v in y[:4])))
+    outputs = {name: float(aux[i]) for i, name in enumerate(cv.AUX_NAMES)}
+    if check_limits:
+        rng = ac.control_ranges
+        for i, name in enumerate(cv.CONTROL_NAMES):
+            lo, hi = rng[i]
+            if not lo <= y[i] <= hi:
+                raise TrimError(
+                    f"trim for {ac.name} at speed_kt={speed_kt} needs {name} = "
+                    f"{math.degrees(y[i]):.2f} deg, outside the control range "
+                    f"[{math.degrees(lo):.2f}, {math.degrees(hi):.2f}] deg"
+                )
+        pmax = ac["powerplant"]["max_power_W"]
+        if aux[cv.A_POWER] > pmax:
+            raise TrimError(
+                f"trim for {ac.name} at speed_kt={speed_kt}, climb_rate_mps={climb_rate_mps} "
+                f"needs power {aux[cv.A_POWER] / 1e3:.0f} kW, above max_power_W = "
+                f"{pmax / 1e3:.0f} kW"
+            )
+    return TrimResult(
+        aircraft=ac.name, speed_kt=float(speed_kt), climb_rate_mps=vc, altitude_m=altitude,
+        sideslip_deg=float(sideslip_deg), controls=MappingProxyType(controls),
+        control_vector=y[:4].copy(), pitch=float(y[4]), roll=float(y[5]), track=track, state=x,
+        wind=wind,
+        params=prm, power_W=float(aux[cv.A_POWER]), power_main_rotor_W=float(aux[cv.A_POWER_MR]),
+        power_tail_rotor_W=float(aux[cv.A_POWER_TR]), residual=float(res_max),
+        residual_vector=res_vec, converged=converged, outputs=MappingProxyType(outputs),
+        iterations=nfev, solve_time_s=time.perf_counter() - t0,
+    )
+
+
+def trim_sweep(
+    aircraft: "Aircraft | str", speeds_kt: Sequence[float], initial: "TrimResult | None" = None, **kwargs
+) -> list[TrimResult]:
+    """Trim at each speed in order, warm-starting each point from the previous one."""
+    ac = load_aircraft(aircraft)
+    out: list[TrimResult] = []
+    prev: TrimResult | None = initial
+    for v in speeds_kt:
+        prev = trim(ac, speed_kt=float(v), initial=prev, **kwargs)
+        out.append(prev)
+    return out

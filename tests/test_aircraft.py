@@ -1,0 +1,110 @@
+"""Aircraft files: loading, derived quantities, and errors that name file, key and value."""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+
+import pytest
+
+import heligym
+from heligym import params as ip
+from heligym.aircraft import AircraftError, pack_params
+
+
+def bundled_text(name: str) -> str:
+    return resources.files("heligym.aircraft").joinpath(f"{name}.toml").read_text()
+
+
+def write(tmp_path, text: str):
+    p = tmp_path / "heli.toml"
+    p.write_text(text)
+    return p
+
+
+def test_bundled_aircraft_derived_values(bo105, uh60a):
+    # Padfield Table 4B.1: solidity 0.07, Lock number 5.07 (rho0), lambda_beta^2 1.248
+    assert bo105.solidity == pytest.approx(0.07, rel=1e-3)
+    assert bo105.lock_number == pytest.approx(5.07, rel=1e-3)
+    assert bo105.flap_frequency_ratio2 == pytest.approx(1.248, rel=1e-3)
+    # TM-85890: gamma 8.1936 given, solidity 0.0821; hinge offset 0.04659 -> 1 + 3e/(2(1-e))
+    assert uh60a.lock_number == pytest.approx(8.1936, rel=1e-12)
+    assert uh60a.solidity == pytest.approx(0.0821, rel=2e-3)
+    assert uh60a.flap_frequency_ratio2 == pytest.approx(1 + 1.5 * 0.04659 / (1 - 0.04659), rel=1e-12)
+
+
+def test_load_by_path_equals_bundled(tmp_path, bo105):
+    ac = heligym.load_aircraft(write(tmp_path, bundled_text("bo105")))
+    assert (pack_params(ac) == pack_params(bo105)).all()
+
+
+def test_replace_validates_and_changes(bo105):
+    heavy = bo105.replace(**{"mass.mass_kg": 2500.0})
+    assert pack_params(heavy)[ip.MASS] == 2500.0
+    with pytest.raises(AircraftError, match=r"\[mass\] mass_kg = -1.0"):
+        bo105.replace(**{"mass.mass_kg": -1.0})
+    with pytest.raises(AircraftError, match="unknown key 'mass.weight'"):
+        bo105.replace(**{"mass.weight": 1.0})
+
+
+def test_unknown_aircraft_name():
+    with pytest.raises(AircraftError, match="aircraft='bo106'"):
+        heligym.load_aircraft("bo106")
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(AircraftError, match="file not found"):
+        heligym.load_aircraft(tmp_path / "nope.toml")
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ("mass_kg = 2200.0", "mass_kg = 0.0", r"\[mass\] mass_kg = 0.0: must be positive"),
+        ("mass_kg = 2200.0", "mass_kg = -5.0", r"\[mass\] mass_kg = -5.0: must be positive"),
+        ("radius_m = 4.91", "radius_m = -4.91", r"\[main_rotor\] radius_m = -4.91: must be positive"),
+        ("chord_m = 0.27", "chord_m = 0.0", r"\[main_rotor\] chord_m = 0.0"),
+        ("omega_rad_s = 44.4", "omega_rad_s = 0.0", r"omega_rad_s = 0.0: must be positive"),
+        ("Ixx_kg_m2 = 1433.0", "Ixx_kg_m2 = -1.0", r"Ixx_kg_m2 = -1.0"),
+        ("Ixz_kg_m2 = 660.0", "Ixz_kg_m2 = 5000.0", "not positive definite"),
+        ("mass_kg = 2200.0", 'mass_kg = "heavy"', r"mass_kg = 'heavy': expected a number"),
+        ("blades = 4", "blades = 4.5", r"blades = 4.5: expected a positive integer"),
+        ("theta0_rad = [0.0, 0.4363]", "theta0_rad = [0.4, 0.1]", r"theta0_rad = \[0.4, 0.1\]: range needs min < max"),
+        ("mass_kg = 2200.0", "mass_kg = 2200.0\nwingspan_m = 3.0", r"\[mass\] unknown key 'wingspan_m'"),
+        ("mass_kg = 2200.0", "# removed", r"\[mass\] missing key 'mass_kg'"),
+        ("[fin]", "[fins]", r"unknown section \[fins\]"),
+        ('model = "table"', 'model = "cfd"', "expected 'table' or 'flat_plate'"),
+    ],
+)
+def test_bad_aircraft_files_name_key_and_value(tmp_path, old, new, message):
+    text = bundled_text("bo105")
+    assert old in text
+    p = write(tmp_path, text.replace(old, new, 1))
+    with pytest.raises(AircraftError, match=message) as err:
+        heligym.load_aircraft(p)
+    assert str(p) in str(err.value)
+
+
+def test_exactly_one_of_alternative_keys(tmp_path):
+    text = bundled_text("bo105").replace(
+        "flap_inertia_kg_m2 = 231.7", "flap_inertia_kg_m2 = 231.7\nlock_number = 5.0"
+    )
+    with pytest.raises(AircraftError, match="exactly one of 'flap_inertia_kg_m2' or 'lock_number'"):
+        heligym.load_aircraft(write(tmp_path, text))
+
+
+def test_toml_syntax_error_reports_line(tmp_path):
+    text = bundled_text("bo105").replace("mass_kg = 2200.0", "mass_kg = = 2200.0")
+    with pytest.raises(AircraftError, match=r"TOML syntax error: .*line \d+") as err:
+        heligym.load_aircraft(write(tmp_path, text))
+    assert "heli.toml" in str(err.value)
+
+
+def test_user_aircraft_trims(tmp_path):
+    # a user's own helicopter: a scaled Bo105 with an articulated rotor, given by hinge offset
+    text = bundled_text("bo105").replace(
+        "hub_stiffness_Nm_per_rad = 113330.0", "hinge_offset_ratio = 0.05"
+    ).replace("mass_kg = 2200.0", "mass_kg = 2000.0")
+    ac = heligym.load_aircraft(write(tmp_path, text))
+    t = heligym.trim(ac, speed_kt=60.0)
+    assert t.converged and math.isfinite(t.power_W)

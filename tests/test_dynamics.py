@@ -1,0 +1,132 @@
+"""The compiled step kernels: batch equals single runs, determinism, trim equilibrium,
+divergence detection, and the linear model against the nonlinear response."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import heligym
+from heligym import conventions as cv
+from heligym.dynamics import derivative, simulate, step, step_batch
+
+
+def fly(trim_result, seconds, dt=0.01, du=None):
+    n = int(round(seconds / dt))
+    out = np.empty((n + 1, cv.N_STATE))
+    u = trim_result.control_vector + (0.0 if du is None else du)
+    done = simulate(trim_result.state, u, trim_result.wind, trim_result.params, dt, n, out)
+    assert done == n
+    return out
+
+
+def test_trim_is_an_equilibrium(bo105):
+    # holding the trim controls, body accelerations stay at the trim residual: over 2 s the
+    # velocity changes by less than 1 mm/s and attitude by less than 1e-4 deg
+    for v in (0.0, 80.0):
+        t = heligym.trim(bo105, speed_kt=v)
+        out = fly(t, 2.0)
+        assert np.max(np.abs(out[-1, :3] - out[0, :3])) < 1e-3
+        assert np.max(np.abs(out[-1, 6:8] - out[0, 6:8])) < math.radians(1e-4)
+
+
+def test_level_flight_position_advances_at_ground_speed(bo105):
+    t = heligym.trim(bo105, speed_kt=80.0)
+    out = fly(t, 1.0)
+    vg = 80.0 * cv.KT_TO_MPS
+    assert math.hypot(out[-1, cv.XN] - out[0, cv.XN], out[-1, cv.YE] - out[0, cv.YE]) == pytest.approx(vg, rel=1e-6)
+    assert out[-1, cv.ZD] == pytest.approx(out[0, cv.ZD], abs=1e-6)
+
+
+def test_batch_equals_single_runs_bit_for_bit(bo105, uh60a):
+    heavy = bo105.replace(**{"mass.mass_kg": 2400.0, "main_rotor.hub_position_m": [0.05, 0.0, -1.48]})
+    trims = [heligym.trim(bo105, 0.0), heligym.trim(uh60a, 40.0), heligym.trim(heavy, 100.0),
+             heligym.trim(bo105, 60.0, climb_rate_mps=3.0)]
+    rng = np.random.default_rng(1)
+    n = len(trims)
+    x = np.array([t.state for t in trims])
+    prm = np.array([t.params for t in trims])
+    wind = rng.normal(0, 2.0, (n, cv.N_WIND)) * np.array([1, 1, 1, 0.01, 0.01, 0.01])
+    xb = x.copy()
+    xs = x.copy()
+    for _ in range(50):
+        u = np.array([t.control_vector for t in trims]) + rng.normal(0, 0.01, (n, 4))
+        out = np.empty_like(xb)
+        aux = np.empty((n, cv.N_AUX))
+        st = np.empty(n, np.int64)
+        step_batch(xb, u, wind, prm, 0.01, 2, out, aux, st)
+        xb = out
+        for i in range(n):
+            xo = np.empty(cv.N_STATE)
+            a1 = np.empty(cv.N_AUX)
+            s1 = step(xs[i], u[i], wind[i], prm[i], 0.01, 2, xo, a1)
+            assert s1 == st[i] == cv.STATUS_OK
+            assert np.array_equal(a1, aux[i])
+            xs[i] = xo
+        assert np.array_equal(xb, xs)
+
+
+def test_same_inputs_same_trajectory(bo105):
+    t = heligym.trim(bo105, 40.0)
+    a = fly(t, 1.0, du=np.array([0.01, 0.0, 0.0, 0.0]))
+    b = fly(t, 1.0, du=np.array([0.01, 0.0, 0.0, 0.0]))
+    assert np.array_equal(a, b)
+
+
+def test_nonfinite_and_diverged_states_are_reported(bo105_hover):
+    t = bo105_hover
+    xo = np.empty(cv.N_STATE)
+    aux = np.empty(cv.N_AUX)
+    u_nan = t.control_vector.copy()
+    u_nan[0] = np.nan
+    assert step(t.state, u_nan, t.wind, t.params, 0.01, 1, xo, aux) == cv.STATUS_NONFINITE
+    assert np.array_equal(xo, t.state)  # the last good state, never the NaN one
+    x = t.state.copy()
+    x[cv.Q] = 50.0
+    assert step(x, t.control_vector, t.wind, t.params, 0.01, 1, xo, aux) == cv.STATUS_DIVERGED
+
+
+def test_linear_model_predicts_small_perturbation_response(bo105):
+    # 0.2 deg collective step from 80 kt trim: the linear model integrated exactly
+    # (scipy expm) against the nonlinear kernel over 0.5 s
+    from scipy.linalg import expm
+
+    t = heligym.trim(bo105, 80.0)
+    lin = heligym.linearize(bo105, t)
+    du = np.array([math.radians(0.2), 0.0, 0.0, 0.0])
+    dt, n = 0.01, 50
+    out = fly(t, n * dt, dt=dt, du=du)
+    idx = [cv.U, cv.W, cv.Q, cv.THETA, cv.V, cv.P, cv.PHI, cv.R]
+    nl = out[-1, idx] - out[0, idx]
+    m = np.zeros((12, 12))
+    m[:8, :8] = lin.A * n * dt
+    m[:8, 8:] = lin.B * n * dt
+    lin_x = (expm(m)[:8, 8:] @ du)
+    # within 5 % per state, or 1 % of the largest response for the small components
+    assert np.allclose(nl, lin_x, rtol=0.05, atol=0.01 * np.max(np.abs(lin_x)))
+
+
+def test_kinematics_rows_of_the_linear_model(bo105):
+    # closed forms of the Euler kinematics at trim: theta_dot = q cos(phi) - r sin(phi),
+    # phi_dot = p + (q sin(phi) + r cos(phi)) tan(theta); gravity column of u_dot: -g cos(theta)
+    t = heligym.trim(bo105, 60.0)
+    lin = heligym.linearize(bo105, t)
+    th, ph = t.pitch, t.roll
+    assert lin.A[3, 2] == pytest.approx(math.cos(ph), rel=1e-6)
+    assert lin.A[3, 7] == pytest.approx(-math.sin(ph), rel=1e-5)
+    assert lin.A[6, 2] == pytest.approx(math.sin(ph) * math.tan(th), rel=1e-4, abs=1e-7)
+    assert lin.A[6, 7] == pytest.approx(math.cos(ph) * math.tan(th), rel=1e-4)
+    assert lin.A[0, 3] == pytest.approx(-9.80665 * math.cos(th), rel=1e-3)
+
+
+def test_outputs_are_consistent(bo105_hover):
+    # thrust along the shaft balances weight in hover (small tilts): T cos = m g within 2 %
+    t = bo105_hover
+    dx = np.empty(cv.N_STATE)
+    aux = np.empty(cv.N_AUX)
+    derivative(t.state, t.control_vector, t.wind, t.params, dx, aux)
+    assert aux[cv.A_THRUST] == pytest.approx(2200.0 * 9.80665, rel=0.02)
+    assert aux[cv.A_POWER] > aux[cv.A_POWER_MR] + aux[cv.A_POWER_TR]
+    assert aux[cv.A_AIRSPEED] == pytest.approx(0.0, abs=1e-9)
