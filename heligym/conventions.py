@@ -10,7 +10,7 @@ See ``docs/conventions.md`` for the full statement. In short (Padfield 2007, ch.
   velocity of the hub (Padfield 2007 sec. 3.2.1).
 * Rotor turns anticlockwise seen from above; blade azimuth ``psi`` is measured from the tail.
 * Controls (rad): collective ``theta0`` (root pitch), longitudinal cyclic ``theta1s`` (positive
-  tilts the disc aft), lateral cyclic ``theta1c`` (positive tilts the disc to starboard... see
+  tilts the disc aft), lateral cyclic ``theta1c`` (positive tilts the disc to port, see
   docs), tail-rotor collective ``theta0T`` (positive: tail-rotor thrust to starboard).
 """
 

@@ -101,7 +101,8 @@ def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float) -> f
         xn = x - f / df if df > 0.0 else 0.5 * (lo + hi)
         if not lo < xn < hi:
             xn = 0.5 * (lo + hi)
-        if abs(xn - x) < 1e-14 or hi - lo < 1e-14:
+        # Newton converges quadratically: a step below 1e-10 leaves an error ~1e-20
+        if abs(xn - x) < 1e-10 or hi - lo < 1e-14:
             return kg * xn
         x = xn
     return kg * x
