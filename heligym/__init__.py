@@ -11,6 +11,23 @@ from .trim import TrimError, TrimResult, trim, trim_sweep
 
 __version__ = "0.1.0"
 
+
+def _register() -> None:
+    import gymnasium
+
+    for name, cls in (("Hover-v0", "HoverEnv"), ("ForwardFlight-v0", "ForwardFlightEnv")):
+        env_id = f"heligym/{name}"
+        if env_id not in gymnasium.registry:
+            gymnasium.register(
+                id=env_id,
+                entry_point=f"heligym.envs:{cls}",
+                vector_entry_point=f"heligym.vector:{cls.replace('Env', 'VectorEnv')}",
+                disable_env_checker=False,
+            )
+
+
+_register()
+
 __all__ = [
     "Aircraft",
     "AircraftError",

@@ -13,7 +13,6 @@ import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 from scipy.optimize import root
@@ -258,12 +257,12 @@ def trim(
             )
     return TrimResult(
         aircraft=ac.name, speed_kt=float(speed_kt), climb_rate_mps=vc, altitude_m=altitude,
-        sideslip_deg=float(sideslip_deg), controls=MappingProxyType(controls),
+        sideslip_deg=float(sideslip_deg), controls=controls,
         control_vector=y[:4].copy(), pitch=float(y[4]), roll=float(y[5]), track=track, state=x,
         wind=wind,
         params=prm, power_W=float(aux[cv.A_POWER]), power_main_rotor_W=float(aux[cv.A_POWER_MR]),
         power_tail_rotor_W=float(aux[cv.A_POWER_TR]), residual=float(res_max),
-        residual_vector=res_vec, converged=converged, outputs=MappingProxyType(outputs),
+        residual_vector=res_vec, converged=converged, outputs=outputs,
         iterations=nfev, solve_time_s=time.perf_counter() - t0,
     )
 

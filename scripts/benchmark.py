@@ -27,6 +27,48 @@ def _best(fn, repeat: int = 5) -> float:
     return best
 
 
+def _env_rate(env, n: int, seed: int = 0) -> float:
+    """Steps/s of a gymnasium env under random actions, resetting when an episode ends."""
+    env.reset(seed=seed)
+    env.action_space.seed(seed)
+    acts = [env.action_space.sample() for _ in range(1000)]
+    t = time.perf_counter()
+    for k in range(n):
+        _, _, term, trunc, _ = env.step(acts[k % 1000])
+        if term or trunc:
+            env.reset()
+    return n / (time.perf_counter() - t)
+
+
+def env_rows(quick: bool) -> list:
+    """Env-level rates: heligym single env, CartPole-v1 as a yardstick, the native vector env."""
+    import gymnasium as gym
+
+    out = []
+    n = 5000 if quick else 20000
+    hover = gym.make("heligym/Hover-v0")
+    _env_rate(hover, 200)
+    r_heli = _env_rate(hover, n)
+    r_cart = _env_rate(gym.make("CartPole-v1"), n)
+    out.append(("gym.make('heligym/Hover-v0'), random actions", 1e6 / r_heli, "us/step", r_heli))
+    out.append(("gym.make('CartPole-v1'), random actions", 1e6 / r_cart, "us/step", r_cart))
+    out.append(("  ratio heligym / CartPole", r_heli / r_cart, "", r_heli / r_cart))
+    for nb in ((64, 1024) if quick else (64, 1024, 4096)):
+        venv = gym.make_vec("heligym/Hover-v0", num_envs=nb, vectorization_mode="vector_entry_point")
+        venv.reset(seed=0)
+        rng = np.random.default_rng(0)
+        acts = rng.uniform(-1, 1, (8, nb, 4)).astype(np.float32)
+        venv.step(acts[0])
+        reps = max(5, 40000 // nb)
+        t = time.perf_counter()
+        for k in range(reps):
+            venv.step(acts[k % 8])
+        rate = nb * reps / (time.perf_counter() - t)
+        out.append((f"vector env N = {nb}, random actions", 1e6 * nb / rate, "us/step", rate))
+        out.append((f"  ratio vector N = {nb} / single env", rate / r_heli, "", rate / r_heli))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true", help="smaller batches, fewer repeats")
@@ -78,6 +120,7 @@ def main() -> None:
     rows.append(("trim sweep 0-140 kt, 15 points", t * 1e3, "ms", 15 / t))
     t = _best(lambda: heligym.linearize(ac, tr), 5)
     rows.append(("linearization (hover)", t * 1e3, "ms", 1 / t))
+    rows += env_rows(args.quick)
     print(f"heligym {heligym.__version__} benchmark, {os.cpu_count()} CPUs, numba threads "
           f"{__import__('numba').get_num_threads()}")
     print(f"{'case':48s} {'time':>12s}        {'rate (/s)':>14s}")

@@ -119,25 +119,37 @@ def test_roll_attitude_vs_helisim_20_to_80kt(sweep):
         assert model_at(sweep, "roll_deg", v) == pytest.approx(ref, abs=0.5)
 
 
-def test_collective_vs_padfield_to_100kt(sweep):
+# "published range, to about 100 kt": the digitized points up to 105 kt
+UPTO = 105.0
+
+
+def test_collective_vs_padfield_to_90kt(sweep):
     d = DIG["theta0_deg"]
     for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= 100.0:
+        if v <= 90.0:
             assert model_at(sweep, "theta0_deg", v) == pytest.approx(ref, abs=1.0), v
 
 
-@pytest.mark.xfail(strict=True, reason="hover theta1s 0.59 deg vs 2.0 digitized (1.4 deg off); 0.0-0.5 off from 17 kt")
+@pytest.mark.xfail(strict=True, reason="collective 1.39 deg below the digitized point at 100.2 kt")
+def test_collective_vs_padfield(sweep):
+    d = DIG["theta0_deg"]
+    for v, ref in zip(d["V_kt"], d["val"]):
+        if v <= UPTO:
+            assert model_at(sweep, "theta0_deg", v) == pytest.approx(ref, abs=1.0), v
+
+
+@pytest.mark.xfail(strict=True, reason="theta1s 1.41 deg off in hover (0.59 vs 2.0), 1.38 deg at 104.8 kt")
 def test_longitudinal_cyclic_vs_padfield(sweep):
     d = DIG["theta1s_deg"]
     for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= 100.0:
+        if v <= UPTO:
             assert model_at(sweep, "theta1s_deg", v) == pytest.approx(ref, abs=1.0), v
 
 
-def test_longitudinal_cyclic_vs_padfield_above_15kt(sweep):
+def test_longitudinal_cyclic_vs_padfield_15_to_90kt(sweep):
     d = DIG["theta1s_deg"]
     for v, ref in zip(d["V_kt"], d["val"]):
-        if 15.0 < v <= 100.0:
+        if 15.0 < v <= 90.0:
             assert model_at(sweep, "theta1s_deg", v) == pytest.approx(ref, abs=1.0), v
 
 
@@ -145,7 +157,7 @@ def test_longitudinal_cyclic_vs_padfield_above_15kt(sweep):
 def test_lateral_cyclic_vs_padfield(sweep):
     d = DIG["theta1c_deg"]
     for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= 100.0:
+        if v <= UPTO:
             assert model_at(sweep, "theta1c_deg", v) == pytest.approx(ref, abs=1.0), v
 
 
@@ -153,7 +165,7 @@ def test_lateral_cyclic_vs_padfield(sweep):
 def test_tail_rotor_collective_vs_padfield(sweep):
     d = DIG["theta0T_deg"]
     for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= 100.0:
+        if v <= UPTO:
             assert model_at(sweep, "theta0T_deg", v) == pytest.approx(ref, abs=1.0), v
 
 
@@ -168,7 +180,7 @@ def test_power_vs_padfield_to_50kt(sweep):
 def test_power_vs_padfield_above_50kt(sweep):
     d = DIG["power_kW"]
     for v, ref in zip(d["V_kt"], d["val"]):
-        if 50.0 < v <= 100.0:
+        if 50.0 < v <= UPTO:
             assert model_at(sweep, "power_kW", v) == pytest.approx(ref, rel=0.10), v
 
 

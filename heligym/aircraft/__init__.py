@@ -98,6 +98,14 @@ class Aircraft:
     def __getitem__(self, section: str) -> Mapping[str, Any]:
         return self.data[section]
 
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        """Plain nested dict of the file's values (lists for vectors), e.g. to save as TOML."""
+        return {s: {k: list(v) if isinstance(v, tuple) else v for k, v in sec.items()} for s, sec in self.data.items()}
+
+    def __reduce__(self):
+        # MappingProxyType does not pickle: rebuild (and re-validate) from plain dicts
+        return (_validate, (self.to_dict(), self.source))
+
     @property
     def mass_kg(self) -> float:
         return float(self.data["mass"]["mass_kg"])

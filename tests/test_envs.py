@@ -1,0 +1,236 @@
+"""Gymnasium environments: API checks, trimmed resets, errors, determinism, vector env."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import heligym  # noqa: F401  (registers the environments)
+from heligym.tasks import OBS_NAMES
+
+IDS = ["heligym/Hover-v0", "heligym/ForwardFlight-v0"]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_gymnasium_env_checker_passes_without_warnings(env_id):
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(env_id).unwrapped
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_sb3_env_checker_passes_without_warnings(env_id):
+    sb3 = pytest.importorskip("stable_baselines3.common.env_checker")
+    env = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3.check_env(env, warn=True)
+
+
+def test_hover_trim_action_holds_for_10_seconds():
+    # the hover is unstable, so this measures the trim: drift < 0.1 m, attitude < 0.1 deg
+    env = gym.make("heligym/Hover-v0")
+    _, info = env.reset(seed=0)
+    s0, a = info["state"], info["trim_action"]
+    for _ in range(500):  # 10 s at 50 Hz
+        _, reward, term, trunc, info = env.step(a)
+    s = info["state"]
+    assert np.sqrt((s["x"] - s0["x"]) ** 2 + (s["y"] - s0["y"]) ** 2 + (s["z"] - s0["z"]) ** 2) < 0.1
+    assert abs(np.degrees(s["phi"] - s0["phi"])) < 0.1
+    assert abs(np.degrees(s["theta"] - s0["theta"])) < 0.1
+    assert not term and not trunc and reward > 0.99
+
+
+def test_forward_flight_trim_holds_speed_and_altitude():
+    env = gym.make("heligym/ForwardFlight-v0", speed_kt=80.0)
+    _, info = env.reset(seed=1)
+    a = info["trim_action"]
+    s0 = info["state"]
+    assert s0["airspeed"] == pytest.approx(80 * 1852 / 3600, rel=1e-9)
+    for _ in range(250):
+        _, _, term, _, info = env.step(a)
+        assert not term
+    assert info["state"]["airspeed"] == pytest.approx(s0["airspeed"], abs=0.05)
+    assert info["state"]["z"] == pytest.approx(s0["z"], abs=0.1)
+    _, info = env.reset(options={"speed_kt": 120.0})
+    assert info["state"]["airspeed"] == pytest.approx(120 * 1852 / 3600, rel=1e-9)
+
+
+def test_info_keys_and_reward_terms_sum():
+    env = gym.make("heligym/Hover-v0")
+    obs, info = env.reset(seed=0)
+    assert len(env.unwrapped.obs_names) == obs.shape[0] == len(OBS_NAMES)
+    for k in ("x", "y", "z", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "airspeed", "height_agl",
+              "thrust", "power", "lambda0", "beta0", "beta1c", "beta1s"):
+        assert k in info["state"] and isinstance(info["state"][k], float)
+    assert isinstance(info["trim"], heligym.TrimResult)
+    rng = np.random.default_rng(0)
+    w = env.unwrapped._task[0, 17:22]
+    for _ in range(20):
+        _, r, _, _, info = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
+        terms = np.array(list(info["reward_terms"].values()))
+        assert 0.0 <= r <= 1.0 and np.all((0 <= terms) & (terms <= 1))
+        assert r == pytest.approx(float(w @ terms), abs=1e-12)
+
+
+def test_random_actions_terminate_with_reason_and_finite_obs():
+    env = gym.make("heligym/Hover-v0")
+    env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    for _ in range(3000):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
+        assert np.all(np.isfinite(obs)) and np.isfinite(r)
+        if term:
+            assert info["termination_reason"] in ("ground_contact", "attitude_limit", "out_of_bounds",
+                                                  "nonfinite", "diverged")
+            break
+    assert term
+
+
+@pytest.mark.parametrize("bad, msg", [
+    ([np.nan, 0, 0, 0], r"action\[0\]=nan"),
+    ([0, 0, np.inf, 0], r"action\[2\]=inf"),
+    ([0, 0, 0], r"shape \(3,\)"),
+    (["a", 0, 0, 0], "cannot be converted"),
+])
+def test_bad_actions_raise(bad, msg):
+    env = gym.make("heligym/Hover-v0").unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=msg):
+        env.step(np.array(bad, dtype=object) if isinstance(bad[0], str) else np.array(bad, dtype=float))
+
+
+def test_out_of_range_actions_are_clipped():
+    a = gym.make("heligym/Hover-v0").unwrapped
+    b = gym.make("heligym/Hover-v0").unwrapped
+    a.reset(seed=0)
+    b.reset(seed=0)
+    oa = a.step(np.array([5.0, -7.0, 0.2, 1.5], np.float32))[0]
+    ob = b.step(np.array([1.0, -1.0, 0.2, 1.0], np.float32))[0]
+    assert np.array_equal(oa, ob)
+
+
+@pytest.mark.parametrize("kwargs, exc, msg", [
+    (dict(physics_hz=75), ValueError, "physics_hz=75 must be an integer multiple of control_hz=50"),
+    (dict(control_hz=0), ValueError, "control_hz=0 must be positive"),
+    (dict(control_hz=-10), ValueError, "control_hz=-10"),
+    (dict(physics_hz=100.5), TypeError, "physics_hz=100.5 must be an integer"),
+    (dict(aircraft="bo106"), ValueError, "aircraft='bo106'"),
+    (dict(aircraft="/nonexistent/heli.toml"), ValueError, "file not found"),
+    (dict(max_episode_seconds=-1.0), ValueError, "max_episode_seconds=-1.0"),
+    (dict(render_mode="ascii"), ValueError, "render_mode='ascii'"),
+    (dict(reset_noise={"spin": 1.0}), ValueError, "reset_noise key 'spin'"),
+    (dict(wind={"model": "dryden"}), ValueError, "wind="),
+    (dict(speed_kt=80.0), ValueError, "speed_kt is not a Hover-v0 keyword"),
+    (dict(colour="red"), TypeError, "colour"),
+])
+def test_bad_keywords_raise(kwargs, exc, msg):
+    with pytest.raises(exc, match=msg):
+        gym.make("heligym/Hover-v0", **kwargs)
+
+
+def test_bad_reset_options_raise():
+    env = gym.make("heligym/Hover-v0").unwrapped
+    with pytest.raises(ValueError, match="reset option 'speed' is unknown"):
+        env.reset(options={"speed": 3})
+    with pytest.raises(ValueError, match="'speed_kt' is for ForwardFlight-v0"):
+        env.reset(options={"speed_kt": 3.0})
+    ff = gym.make("heligym/ForwardFlight-v0").unwrapped
+    with pytest.raises(ValueError, match=r"options\['speed_kt'\]=-3.0"):
+        ff.reset(options={"speed_kt": -3.0})
+
+
+def run(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for a in actions:
+        obs, r, term, trunc, info = env.step(a)
+        out.append(np.append(obs, r))
+        if term or trunc:
+            break
+    return np.concatenate(out)
+
+
+def test_same_seed_same_trajectory_and_randomized_resets():
+    kw = dict(reset_noise={"position_m": 1.0, "velocity_mps": 0.5, "attitude_deg": 2.0, "rates_dps": 2.0},
+              mass_range=(0.9, 1.1), cg_range_m=(-0.05, 0.05))
+    actions = np.random.default_rng(5).uniform(-0.2, 0.2, (100, 4)).astype(np.float32) + \
+        gym.make("heligym/Hover-v0").unwrapped.reset(seed=0)[1]["trim_action"]
+    a = run(gym.make("heligym/Hover-v0", **kw), 11, actions)
+    b = run(gym.make("heligym/Hover-v0", **kw), 11, actions)
+    c = run(gym.make("heligym/Hover-v0", **kw), 12, actions)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a[:23], c[:23])
+
+
+def test_pickle_and_deepcopy_continue_identically():
+    env = gym.make("heligym/Hover-v0").unwrapped
+    _, info = env.reset(seed=0)
+    a = info["trim_action"] + np.float32(0.05)
+    env.step(a)
+    twin = copy.deepcopy(env)
+    clone = pickle.loads(pickle.dumps(env))
+    o1 = env.step(a)[0]
+    assert np.array_equal(o1, twin.step(a)[0])
+    assert np.array_equal(o1, clone.step(a)[0])
+
+
+def test_render_rgb_array_changes_with_state():
+    pytest.importorskip("pygame")
+    env = gym.make("heligym/Hover-v0", render_mode="rgb_array")
+    _, info = env.reset(seed=0)
+    f0 = env.render()
+    assert f0.shape == (480, 640, 3) and f0.dtype == np.uint8
+    a = info["trim_action"].copy()
+    a[2] = 1.0  # full lateral stick: the aircraft rolls
+    for _ in range(25):
+        env.step(a)
+    f1 = env.render()
+    assert not np.array_equal(f0, f1)
+    env.close()
+
+
+# ------------------------------------------------------------------------------ vector env
+@pytest.mark.parametrize("env_id", IDS)
+def test_vector_env_equals_single_envs(env_id):
+    n, seed = 4, 100
+    kw = dict(reset_noise={"velocity_mps": 1.0, "attitude_deg": 3.0}, max_episode_seconds=3.0)
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
+    singles = [gym.make(env_id, **kw).unwrapped for _ in range(n)]
+    obs, _ = venv.reset(seed=seed)
+    for i, e in enumerate(singles):
+        o, _ = e.reset(seed=seed + i)
+        assert np.array_equal(o, obs[i])
+    rng = np.random.default_rng(0)
+    trim_a = singles[0]._task[0, 8:12].astype(np.float32)
+    pending = [False] * n
+    resets = 0
+    for k in range(400):
+        noise = 0.05 if k % 200 < 150 else 1.0  # mostly near trim (truncations), bursts that crash
+        act = (trim_a + rng.uniform(-noise, noise, (n, 4))).astype(np.float32)
+        vo, vr, vt, vtr, _ = venv.step(act)
+        for i, e in enumerate(singles):
+            if pending[i]:  # NEXT_STEP autoreset: this step resets sub-env i
+                o, _ = e.reset()
+                r, t, tr = 0.0, False, False
+                resets += 1
+            else:
+                o, r, t, tr, _ = e.step(act[i])
+            assert np.array_equal(o, vo[i]) and r == vr[i] and t == vt[i] and tr == vtr[i]
+            pending[i] = t or tr
+    assert resets > 0  # the comparison went through autoresets
+
+
+def test_vector_env_bad_action_shape():
+    venv = gym.make_vec("heligym/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point")
+    venv.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(4,\), expected \(3, 4\)"):
+        venv.step(np.zeros(4, np.float32))

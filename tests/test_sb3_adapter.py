@@ -1,0 +1,36 @@
+"""The stable-baselines3 adapter: SB3's VecEnv contract and a tiny PPO run."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+sb3 = pytest.importorskip("stable_baselines3")
+
+from agents.sb3_vec import HeligymSB3VecEnv  # noqa: E402
+
+
+def test_adapter_same_step_reset_and_terminal_observation():
+    venv = HeligymSB3VecEnv("heligym/Hover-v0", num_envs=8, seed=0, max_episode_seconds=1.0)
+    obs = venv.reset()
+    assert obs.shape == (8, 23)
+    rng = np.random.default_rng(0)
+    seen_done = False
+    for _ in range(120):
+        obs, rew, dones, infos = venv.step(rng.uniform(-1, 1, (8, 4)).astype(np.float32))
+        assert np.all(np.isfinite(obs)) and rew.shape == (8,)
+        for i in np.flatnonzero(dones):
+            seen_done = True
+            assert infos[i]["terminal_observation"].shape == (23,)
+            assert "TimeLimit.truncated" in infos[i]
+    assert seen_done
+
+
+def test_tiny_ppo_runs_on_the_native_vector_env():
+    from stable_baselines3 import PPO
+
+    venv = HeligymSB3VecEnv("heligym/Hover-v0", num_envs=4, seed=0, max_episode_seconds=2.0)
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu", verbose=0)
+    model.learn(total_timesteps=256)
+    act, _ = model.predict(venv.reset(), deterministic=True)
+    assert act.shape == (4, 4)
