@@ -23,8 +23,8 @@ import gymnasium as gym
 import numpy as np
 
 from . import conventions as cv
-from . import tasks as tk
 from . import params as ip
+from . import tasks as tk
 from .aircraft import Aircraft, load_aircraft, pack_params
 from .dynamics import derivative
 from .trim import TrimResult, trim

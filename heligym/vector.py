@@ -23,9 +23,9 @@ from . import tasks as tk
 from .aircraft import pack_params
 from .dynamics import derivative
 from .envs import (
+    _STATE_INFO_INDEX,
     OUTPUT_INFO_NAMES,
     STATE_INFO_NAMES,
-    _STATE_INFO_INDEX,
     TrimCache,
     check_action,
     check_reset_options,
