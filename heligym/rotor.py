@@ -8,8 +8,8 @@ Flight Dynamics* 2nd ed. (2007), sec. 3.2.1 (Helisim), and Venkatesan, *Helicopt
 * blade element theory with linear twist, constant lift slope, profile drag
   ``delta = delta0 + delta2 CT^2`` (Padfield eq. 3.71), no tip loss, no reverse flow;
 * uniform induced inflow from momentum theory, Glauert's form in forward flight (Padfield
-  eq. 3.57), plus the longitudinal first-harmonic inflow of the skewed wake (Pitt & Peters
-  1981), with the empirical vortex-ring/turbulent-wake curve of Leishman (2006, eq. 2.165)
+  eq. 3.57), plus the longitudinal first-harmonic inflow of the skewed wake (Coleman et al.
+  1945, as in Helisim), with the empirical vortex-ring/turbulent-wake curve of Leishman (2006, eq. 2.165)
   in near-axial descent and Cheeseman-Bennett ground effect (ARC R&M 3021, 1955);
 * first-harmonic flapping of a rigid centre-spring blade (hub spring for hingeless rotors; the
   equivalent spring of a hinge offset for articulated rotors), by harmonic balance in hub-wind
@@ -218,21 +218,21 @@ def solve_inflow(
 
 @njit(cache=True, error_model="numpy")
 def skew_inflow_gain(mu: float, lam: float) -> float:
-    """lambda1c / lambda0 of the skewed wake: (15 pi / 32) tan(chi / 2), tan(chi) = mu / lam.
+    """lambda1c / lambda0 of the skewed wake: tan(chi / 2), wake angle tan(chi) = mu / lam.
 
-    Pitt & Peters (1981), quasi-steady limit of their dynamic inflow (the Coleman, Feingold &
-    Stempin 1945 form); Padfield 2007 sec. 3.2.1 uses the same first-harmonic inflow. More
-    inflow at the rear of the disc (psi = 0). For upflow (lam < 0, chi > 90 deg) tan(chi/2) is
-    replaced by sin(chi), equal at 90 deg and zero in axial upflow, so the gain stays bounded.
+    Coleman, Feingold & Stempin (1945), NACA WR L-126, the longitudinal inflow gradient
+    lambda = lambda0 (1 + tan(chi/2) r cos(psi)) used by Padfield's Helisim (2007 sec. 3.2.1);
+    more inflow at the rear of the disc (psi = 0). (Pitt & Peters' quasi-steady gain is
+    15 pi/32 times this; the Helisim Bo105 hover derivatives Mu, Mv, Lu, Lv all follow the
+    Coleman gain.) For upflow (lam < 0, chi > 90 deg) tan(chi/2) is replaced by sin(chi),
+    equal at 90 deg and zero in axial upflow, so the gain stays bounded by 1.
     """
     s = math.sqrt(mu * mu + lam * lam)
     if s < 1e-12:
         return 0.0
     if lam >= 0.0:
-        t = mu / (s + lam)
-    else:
-        t = mu / s
-    return 15.0 * math.pi / 32.0 * t
+        return mu / (s + lam)
+    return mu / s
 
 
 @njit(cache=True, error_model="numpy")

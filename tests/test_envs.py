@@ -234,3 +234,21 @@ def test_vector_env_bad_action_shape():
     venv.reset(seed=0)
     with pytest.raises(ValueError, match=r"shape \(4,\), expected \(3, 4\)"):
         venv.step(np.zeros(4, np.float32))
+
+
+def test_record_video_wrapper(tmp_path):
+    pytest.importorskip("moviepy")
+    pytest.importorskip("pygame")
+    from gymnasium.wrappers import RecordVideo
+
+    env = RecordVideo(gym.make("heligym/Hover-v0", render_mode="rgb_array", max_episode_seconds=0.5),
+                      str(tmp_path), episode_trigger=lambda e: True, disable_logger=True)
+    _, info = env.reset(seed=0)
+    a = info["trim_action"]
+    done = False
+    while not done:
+        _, _, term, trunc, _ = env.step(a)
+        done = term or trunc
+    env.close()
+    videos = list(tmp_path.glob("*.mp4"))
+    assert videos and videos[0].stat().st_size > 1000

@@ -81,7 +81,6 @@ def test_hover_phugoid_is_unstable(hover_lin):
     assert not m["stable"] and m["eigenvalue"].imag > 0
 
 
-@pytest.mark.xfail(strict=True, reason="model |lambda| 0.672 rad/s vs Padfield 0.575 (+16.9 %, target 15 %)")
 def test_hover_phugoid_frequency(hover_lin):
     m = hover_lin.mode("phugoid")
     assert m["frequency_rad_s"] == pytest.approx(abs(complex(0.2361, 0.5248)), rel=0.15)
@@ -108,15 +107,9 @@ def test_pitch_attitude_vs_helisim_100kt(sweep):
     assert model_at(sweep, "pitch_deg", 100.0) == pytest.approx(-2.77, abs=0.5)
 
 
-def test_roll_attitude_vs_helisim_hover_and_100kt(sweep):
-    for v, ref in ((0.0, -2.6), (100.0, -1.87)):
-        assert model_at(sweep, "roll_deg", v) == pytest.approx(ref, abs=0.5)
-
-
-@pytest.mark.xfail(strict=True, reason="model roll 0.37-0.59 deg less negative than Helisim at 20-80 kt")
-def test_roll_attitude_vs_helisim_20_to_80kt(sweep):
-    for v, ref in zip(HEL["V_kt"][1:5], HEL["Phi_deg"][1:5]):
-        assert model_at(sweep, "roll_deg", v) == pytest.approx(ref, abs=0.5)
+@pytest.mark.parametrize("i", [i for i, v in enumerate(HEL["V_kt"]) if v <= 100])
+def test_roll_attitude_vs_helisim_to_100kt(sweep, i):
+    assert model_at(sweep, "roll_deg", HEL["V_kt"][i]) == pytest.approx(HEL["Phi_deg"][i], abs=0.5)
 
 
 # "published range, to about 100 kt": the digitized points up to 105 kt
@@ -153,7 +146,7 @@ def test_longitudinal_cyclic_vs_padfield_15_to_90kt(sweep):
             assert model_at(sweep, "theta1s_deg", v) == pytest.approx(ref, abs=1.0), v
 
 
-@pytest.mark.xfail(strict=True, reason="theta1c hump peaks 1.8 deg vs 2.85 digitized: 1.09 deg off at 32 kt")
+@pytest.mark.xfail(strict=True, reason="theta1c hump peaks 1.3 deg vs 2.85 digitized: 1.58 deg off at 32 kt")
 def test_lateral_cyclic_vs_padfield(sweep):
     d = DIG["theta1c_deg"]
     for v, ref in zip(d["V_kt"], d["val"]):

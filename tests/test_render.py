@@ -1,0 +1,164 @@
+"""Headless tests of the pygame software renderer (``heligym.render``)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pygame")
+
+from heligym.render import Frame, Renderer, rotor_disc_normal  # noqa: E402
+
+W, H = 640, 480
+
+
+@pytest.fixture(autouse=True)
+def _headless(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    monkeypatch.setenv("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+
+def hover(**changes) -> Frame:
+    f = Frame(
+        position_ned=np.array([0.0, 0.0, -10.0]),
+        euler=np.array([-0.05, 0.04, 0.5]),
+        beta1c=0.01,
+        beta1s=0.002,
+        shaft_tilt=0.0524,
+        hub_position_body=np.array([-0.08, 0.0, -1.48]),
+        rotor_radius=4.91,
+        tail_position_body=np.array([-6.0, -0.3, -1.72]),
+        tail_radius=0.95,
+        target_ned=np.array([30.0, 20.0, -10.0]),
+        trail_ned=np.array([[-20.0 + i, 0.5 * i, -10.0] for i in range(20)]),
+        airspeed_kt=0.0,
+        altitude_m=10.0,
+        heading_deg=math.degrees(0.5),
+        controls=np.array([0.1, 0.0, 0.0, 0.05]),
+        time_s=3.0,
+        text="hover test",
+    )
+    return dataclasses.replace(f, **changes)
+
+
+@pytest.fixture
+def renderer():
+    r = Renderer(W, H, mode="rgb_array")
+    yield r
+    r.close()
+
+
+def test_shape_dtype_and_determinism(renderer):
+    a = renderer.draw(hover())
+    assert isinstance(a, np.ndarray)
+    assert a.shape == (H, W, 3) and a.dtype == np.uint8
+    assert a.std() > 10.0  # not a blank image
+    b = renderer.draw(hover())
+    assert np.array_equal(a, b)
+    # a fresh renderer gives the same image for the same frame
+    r2 = Renderer(W, H)
+    try:
+        assert np.array_equal(a, r2.draw(hover()))
+    finally:
+        r2.close()
+
+
+def test_state_changes_change_the_image(renderer):
+    base = renderer.draw(hover(euler=np.array([0.0, 0.0, 0.5])))
+    rolled = renderer.draw(hover(euler=np.array([math.radians(20.0), 0.0, 0.5])))
+    moved = renderer.draw(hover(position_ned=np.array([3.0, -2.0, -14.0]), euler=np.array([0.0, 0.0, 0.5])))
+    sticks = renderer.draw(hover(euler=np.array([0.0, 0.0, 0.5]), controls=np.array([0.1, 0.8, -0.6, 0.05])))
+    flapped = renderer.draw(hover(euler=np.array([0.0, 0.0, 0.5]), beta1s=0.1))
+    for other in (rolled, moved, sticks, flapped):
+        assert not np.array_equal(base, other)
+    # only the HUD (top-left text, bottom-left bars) changes with the sticks
+    diff = np.any(base != sticks, axis=2)
+    rows, cols = np.nonzero(diff)
+    assert rows.min() > H // 2 and cols.max() < W // 2
+    # back to the first frame: identical again
+    assert np.array_equal(base, renderer.draw(hover(euler=np.array([0.0, 0.0, 0.5]))))
+
+
+def test_disc_tilt_sign_conventions():
+    n0 = rotor_disc_normal(0.0, 0.0, 0.0)
+    np.testing.assert_allclose(n0, [0.0, 0.0, -1.0], atol=1e-12)
+    ts = 0.0524
+    np.testing.assert_allclose(rotor_disc_normal(ts, 0.0, 0.0), [math.sin(ts), 0.0, -math.cos(ts)], atol=1e-12)
+    assert rotor_disc_normal(0.0, 0.1, 0.0)[0] > 0.09  # beta1c > 0: disc tilted forward
+    assert rotor_disc_normal(0.0, 0.0, 0.1)[1] < -0.09  # beta1s > 0: disc tilted to port (-y)
+
+
+def test_speed_60_frames(renderer):
+    renderer.draw(hover())  # warm up (fonts, geometry cache)
+    t0 = time.perf_counter()
+    for i in range(60):
+        phi = 0.2 * math.sin(0.1 * i)
+        renderer.draw(hover(position_ned=np.array([0.5 * i, 0.1 * i, -10.0 - 0.05 * i]),
+                            euler=np.array([phi, 0.03, 0.5 + 0.01 * i]), time_s=3.0 + 0.02 * i,
+                            controls=np.array([0.1, phi, -phi, 0.0])))
+    elapsed = time.perf_counter() - t0
+    assert elapsed < 2.0, f"60 frames took {elapsed:.2f} s ({60 / elapsed:.0f} frames/s)"
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        dict(trail_ned=np.zeros((0, 3))),
+        dict(trail_ned=np.zeros((1, 3))),
+        dict(target_ned=np.array([-60.0, -35.0, -10.0])),  # behind the camera (heading 0.5 rad)
+        dict(target_ned=np.array([-22.0, -10.0, -16.0])),  # close to the camera position
+        dict(position_ned=np.array([1e5, -1e5, -10.0])),  # far away, target at the origin
+        dict(position_ned=np.array([1e5, 1e5, -3e3]), trail_ned=np.array([[0.0, 0.0, -10.0], [1e5, 1e5, -3e3]])),
+        dict(position_ned=np.array([0.0, 0.0, 0.5]), altitude_m=-0.5),  # below the ground
+        dict(euler=np.array([math.pi, 1.5, -3.0])),  # inverted, near-vertical
+        dict(euler=np.array([np.nan, 0.0, np.inf]), position_ned=np.array([np.nan, 0.0, -10.0])),
+        dict(controls=np.array([5.0, -5.0, np.nan, 1.0]), text="x" * 300),
+    ],
+)
+def test_edge_cases_do_not_crash(renderer, changes):
+    img = renderer.draw(hover(**changes))
+    assert img.shape == (H, W, 3) and img.dtype == np.uint8
+
+
+def test_heading_lag_is_deterministic():
+    """The camera's heading lag follows time_s only: two renderers fed the same sequence agree."""
+    seq = [hover(euler=np.array([0.0, 0.0, 0.5 + 0.05 * i]), time_s=0.02 * i) for i in range(10)]
+    r1, r2 = Renderer(W, H), Renderer(W, H)
+    try:
+        for f in seq:
+            assert np.array_equal(r1.draw(f), r2.draw(f))
+    finally:
+        r1.close()
+        r2.close()
+
+
+def test_import_heligym_does_not_import_pygame():
+    code = "import sys, heligym, heligym.render; assert 'pygame' not in sys.modules"
+    env = dict(os.environ)
+    subprocess.run([sys.executable, "-c", code], check=True, env=env, timeout=60)
+
+
+def test_bad_mode():
+    with pytest.raises(ValueError):
+        Renderer(W, H, mode="ansi")
+
+
+def test_human_mode_with_dummy_video_driver():
+    """Human mode opens a (dummy-driver) window, returns None and closes cleanly."""
+    r = Renderer(320, 240, mode="human", fps=1000)
+    try:
+        assert r.draw(hover()) is None
+        assert r.draw(hover(time_s=3.02)) is None
+    finally:
+        r.close()
+    r.close()  # idempotent
+    assert r.draw(hover()) is None
