@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import conventions as cv
-from .dynamics import step
+from .dynamics import N_WORK, WORK_WIDTH, step_into
 
 KIND_HOVER = 0.0
 KIND_FORWARD = 1.0
@@ -184,11 +184,13 @@ def _env_step(x, action, wind, prm, task, dt, n_sub, x_out, aux, obs, reward, te
     ``mid + action * half`` per control. A row whose physics fails keeps its last good state
     (the observation stays finite) and gets ``code`` NONFINITE or DIVERGED.
     """
+    controls = np.empty((x.shape[0], 4))
+    work = np.empty((x.shape[0], N_WORK, WORK_WIDTH))
     for i in prange(x.shape[0]):
-        u = np.empty(4)
+        u = controls[i]
         for k in range(4):
             u[k] = task[i, T_CTRL_MID + k] + action[i, k] * task[i, T_CTRL_HALF + k]
-        status = step(x[i], u, wind[i], prm[i], dt, n_sub, x_out[i], aux[i])
+        status = step_into(x[i], u, wind[i], prm[i], dt, n_sub, x_out[i], aux[i], work[i])
         _observe(x_out[i], aux[i], task[i], action[i], obs[i])
         r, dist = _reward(x_out[i], task[i], action[i], terms[i])
         reward[i] = r
