@@ -252,3 +252,15 @@ def test_record_video_wrapper(tmp_path):
     env.close()
     videos = list(tmp_path.glob("*.mp4"))
     assert videos and videos[0].stat().st_size > 1000
+
+
+def test_render_human_mode_opens_a_window(monkeypatch):
+    # a real window under SDL's dummy video driver (no display on CI)
+    pytest.importorskip("pygame")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = gym.make("heligym/Hover-v0", render_mode="human", max_episode_seconds=0.1)
+    _, info = env.reset(seed=0)
+    for _ in range(3):
+        env.step(info["trim_action"])
+    assert env.render() is None
+    env.close()
