@@ -33,13 +33,9 @@ def derivative(x, u, wind, prm, dx, aux):
     Fills ``dx`` and ``aux`` (N_AUX,) in place.
     """
     phi, theta, psi = x[cv.PHI], x[cv.THETA], x[cv.PSI]
-    sph, cph = math.sin(phi), math.cos(phi)
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = cv.body_from_earth(phi, theta, psi)
+    sph, cph = math.sin(phi), math.cos(phi)  # the compiler shares these with body_from_earth
     sth, cth = math.sin(theta), math.cos(theta)
-    sps, cps = math.sin(psi), math.cos(psi)
-    # C_be (v_body = C_be v_earth), 3-2-1 Euler angles; as conventions.body_from_earth
-    c00, c01, c02 = cth * cps, cth * sps, -sth
-    c10, c11, c12 = sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth
-    c20, c21, c22 = cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth
     # air-relative velocity of the c.g. in body axes: inertial velocity minus wind
     wn, we, wd = wind[cv.WIND_N], wind[cv.WIND_E], wind[cv.WIND_D]
     ua = x[cv.U] - (c00 * wn + c01 * we + c02 * wd)

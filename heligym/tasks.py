@@ -109,14 +109,10 @@ def _observe(x, aux, task, prev_action, obs):
 
 @njit(cache=True, error_model="numpy")
 def _earth_velocity(x):
-    cph, sph = math.cos(x[cv.PHI]), math.sin(x[cv.PHI])
-    cth, sth = math.cos(x[cv.THETA]), math.sin(x[cv.THETA])
-    cps, sps = math.cos(x[cv.PSI]), math.sin(x[cv.PSI])
+    """NED velocity (v_earth = C_be^T v_body)."""
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = cv.body_from_earth(x[cv.PHI], x[cv.THETA], x[cv.PSI])
     u, v, w = x[cv.U], x[cv.V], x[cv.W]
-    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
-    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
-    vd = -sth * u + sph * cth * v + cph * cth * w
-    return vn, ve, vd
+    return c00 * u + c10 * v + c20 * w, c01 * u + c11 * v + c21 * w, c02 * u + c12 * v + c22 * w
 
 
 @njit(cache=True, error_model="numpy")

@@ -40,6 +40,14 @@ def model_at(sweep, key, speeds_kt):
     return np.interp(speeds_kt, v, [r.summary()[key] for r in res])
 
 
+def check_curve(sweep, key, lo_kt, hi_kt, abs_tol=None, rel_tol=None):
+    """Every digitized point of DIG[key] with lo_kt < V <= hi_kt within the tolerance."""
+    d = DIG[key]
+    for v, ref in zip(d["V_kt"], d["val"]):
+        if lo_kt < v <= hi_kt:
+            assert model_at(sweep, key, v) == pytest.approx(ref, abs=abs_tol, rel=rel_tol), v
+
+
 # ---------------------------------------------------------------- hover derivatives (Padfield)
 A_PAD = np.array(REF["hover_linear_model"]["A"])
 B_PAD = np.array(REF["hover_linear_model"]["B"])
@@ -117,64 +125,40 @@ UPTO = 105.0
 
 
 def test_collective_vs_padfield_to_90kt(sweep):
-    d = DIG["theta0_deg"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= 90.0:
-            assert model_at(sweep, "theta0_deg", v) == pytest.approx(ref, abs=1.0), v
+    check_curve(sweep, "theta0_deg", -1.0, 90.0, abs_tol=1.0)
 
 
 @pytest.mark.xfail(strict=True, reason="collective 1.39 deg below the digitized point at 100.2 kt")
 def test_collective_vs_padfield(sweep):
-    d = DIG["theta0_deg"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= UPTO:
-            assert model_at(sweep, "theta0_deg", v) == pytest.approx(ref, abs=1.0), v
+    check_curve(sweep, "theta0_deg", -1.0, UPTO, abs_tol=1.0)
 
 
 @pytest.mark.xfail(strict=True, reason="theta1s 1.41 deg off in hover (0.59 vs 2.0), 1.38 deg at 104.8 kt")
 def test_longitudinal_cyclic_vs_padfield(sweep):
-    d = DIG["theta1s_deg"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= UPTO:
-            assert model_at(sweep, "theta1s_deg", v) == pytest.approx(ref, abs=1.0), v
+    check_curve(sweep, "theta1s_deg", -1.0, UPTO, abs_tol=1.0)
 
 
 def test_longitudinal_cyclic_vs_padfield_15_to_90kt(sweep):
-    d = DIG["theta1s_deg"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if 15.0 < v <= 90.0:
-            assert model_at(sweep, "theta1s_deg", v) == pytest.approx(ref, abs=1.0), v
+    check_curve(sweep, "theta1s_deg", 15.0, 90.0, abs_tol=1.0)
 
 
 @pytest.mark.xfail(strict=True, reason="theta1c hump peaks 1.3 deg vs 2.85 digitized: 1.58 deg off at 32 kt")
 def test_lateral_cyclic_vs_padfield(sweep):
-    d = DIG["theta1c_deg"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= UPTO:
-            assert model_at(sweep, "theta1c_deg", v) == pytest.approx(ref, abs=1.0), v
+    check_curve(sweep, "theta1c_deg", -1.0, UPTO, abs_tol=1.0)
 
 
 @pytest.mark.xfail(strict=True, reason="tail collective 1.7 deg low in hover, 1.8 deg high at 31 kt")
 def test_tail_rotor_collective_vs_padfield(sweep):
-    d = DIG["theta0T_deg"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= UPTO:
-            assert model_at(sweep, "theta0T_deg", v) == pytest.approx(ref, abs=1.0), v
+    check_curve(sweep, "theta0T_deg", -1.0, UPTO, abs_tol=1.0)
 
 
 def test_power_vs_padfield_to_50kt(sweep):
-    d = DIG["power_kW"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if v <= 50.0:
-            assert model_at(sweep, "power_kW", v) == pytest.approx(ref, rel=0.10), v
+    check_curve(sweep, "power_kW", -1.0, 50.0, rel_tol=0.10)
 
 
 @pytest.mark.xfail(strict=True, reason="power 12.5 % (59 kt) to 33 % (99 kt) below the published curve")
 def test_power_vs_padfield_above_50kt(sweep):
-    d = DIG["power_kW"]
-    for v, ref in zip(d["V_kt"], d["val"]):
-        if 50.0 < v <= UPTO:
-            assert model_at(sweep, "power_kW", v) == pytest.approx(ref, rel=0.10), v
+    check_curve(sweep, "power_kW", 50.0, UPTO, rel_tol=0.10)
 
 
 def test_power_bucket_minimum_between_40_and_80kt(sweep):
