@@ -15,7 +15,8 @@ __version__ = "0.1.0"
 def _register() -> None:
     import gymnasium
 
-    for name, cls in (("Hover-v0", "HoverEnv"), ("ForwardFlight-v0", "ForwardFlightEnv")):
+    for name, cls in (("Hover-v0", "HoverEnv"), ("ForwardFlight-v0", "ForwardFlightEnv"),
+                      ("GustRejection-v0", "GustRejectionEnv")):
         env_id = f"heligym/{name}"
         if env_id not in gymnasium.registry:
             gymnasium.register(

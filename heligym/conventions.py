@@ -33,9 +33,15 @@ N_STATE = 12
 THETA0, THETA1S, THETA1C, THETA0T = 0, 1, 2, 3
 N_CONTROL = 4
 
-# Wind input: earth-frame air velocity (m/s) and body-axis air angular rates (rad/s).
+# Wind input: earth-frame air velocity (m/s) at the c.g. (fuselage), body-axis air angular
+# rates (rad/s), and the earth-frame air velocity at the main-rotor hub, the tail-rotor hub and
+# the empennage (gust penetration: each part sees the wind at its own position; for a uniform
+# wind all four velocities are equal, see ``uniform_wind``).
 WIND_N, WIND_E, WIND_D, WIND_P, WIND_Q, WIND_R = 0, 1, 2, 3, 4, 5
-N_WIND = 6
+WIND_HUB = 6        # 3 slots: main-rotor hub
+WIND_TAIL = 9       # 3 slots: tail-rotor hub
+WIND_EMP = 12       # 3 slots: tailplane and fin
+N_WIND = 15
 
 # Outputs of the derivative evaluation ("aux"), SI units and radians.
 A_THRUST = 0        # main rotor thrust along the shaft (up positive), N
@@ -65,7 +71,11 @@ STATUS_DIVERGED = 2
 STATE_NAMES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x", "y", "z")
 STATE_UNITS: tuple[str, ...] = ("m/s",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("m",) * 3
 CONTROL_NAMES: tuple[str, ...] = ("theta0", "theta1s", "theta1c", "theta0T")
-WIND_NAMES: tuple[str, ...] = ("wind_n", "wind_e", "wind_d", "wind_p", "wind_q", "wind_r")
+WIND_NAMES: tuple[str, ...] = (
+    "wind_n", "wind_e", "wind_d", "wind_p", "wind_q", "wind_r",
+    "hub_wind_n", "hub_wind_e", "hub_wind_d", "tail_wind_n", "tail_wind_e", "tail_wind_d",
+    "emp_wind_n", "emp_wind_e", "emp_wind_d",
+)
 AUX_NAMES: tuple[str, ...] = (
     "thrust",
     "power_main_rotor",
@@ -105,6 +115,15 @@ def body_from_earth(phi: float, theta: float, psi: float):
         sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth,
         cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth,
     )
+
+
+def uniform_wind(wind_ned, rates=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Wind input (N_WIND,) for a wind that is the same at every part of the aircraft."""
+    w = np.zeros(N_WIND)
+    for base in (WIND_N, WIND_HUB, WIND_TAIL, WIND_EMP):
+        w[base:base + 3] = wind_ned
+    w[WIND_P:WIND_R + 1] = rates
+    return w
 
 
 def dcm(phi: float, theta: float, psi: float) -> np.ndarray:

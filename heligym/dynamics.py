@@ -29,8 +29,9 @@ MAX_RATE_RADPS = 20.0
 def derivative(x, u, wind, prm, dx, aux):
     """State derivative dx/dt (12,) of state ``x`` (12,) under controls ``u`` (4, rad).
 
-    ``wind`` (6,): earth-frame air velocity (m/s) and body-axis air angular rates (rad/s).
-    Fills ``dx`` and ``aux`` (N_AUX,) in place.
+    ``wind`` (N_WIND,): earth-frame air velocity (m/s) at the c.g., body-axis air angular
+    rates (rad/s), and the earth-frame air velocity at the rotor hub, tail rotor and
+    empennage (``conventions.WIND_*``). Fills ``dx`` and ``aux`` (N_AUX,) in place.
     """
     phi, theta, psi = x[cv.PHI], x[cv.THETA], x[cv.PSI]
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = cv.body_from_earth(phi, theta, psi)
@@ -41,6 +42,22 @@ def derivative(x, u, wind, prm, dx, aux):
     ua = x[cv.U] - (c00 * wn + c01 * we + c02 * wd)
     va = x[cv.V] - (c10 * wn + c11 * we + c12 * wd)
     wa = x[cv.W] - (c20 * wn + c21 * we + c22 * wd)
+    # each part's wind relative to the c.g. wind, in body axes (zero for a uniform wind)
+    k = cv.WIND_HUB
+    dn, de, dd = wind[k] - wn, wind[k + 1] - we, wind[k + 2] - wd
+    hub_du = c00 * dn + c01 * de + c02 * dd
+    hub_dv = c10 * dn + c11 * de + c12 * dd
+    hub_dw = c20 * dn + c21 * de + c22 * dd
+    k = cv.WIND_TAIL
+    dn, de, dd = wind[k] - wn, wind[k + 1] - we, wind[k + 2] - wd
+    tail_du = c00 * dn + c01 * de + c02 * dd
+    tail_dv = c10 * dn + c11 * de + c12 * dd
+    tail_dw = c20 * dn + c21 * de + c22 * dd
+    k = cv.WIND_EMP
+    dn, de, dd = wind[k] - wn, wind[k + 1] - we, wind[k + 2] - wd
+    emp_du = c00 * dn + c01 * de + c02 * dd
+    emp_dv = c10 * dn + c11 * de + c12 * dd
+    emp_dw = c20 * dn + c21 * de + c22 * dd
     p, q, r = x[cv.P], x[cv.Q], x[cv.R]
     pa, qa, ra = p - wind[cv.WIND_P], q - wind[cv.WIND_Q], r - wind[cv.WIND_R]
 
@@ -50,9 +67,9 @@ def derivative(x, u, wind, prm, dx, aux):
 
     # ---- main rotor: hub velocity (v + w x r_hub) in shaft axes (Padfield 2007 eq. 3.44)
     hx, hy, hz = prm[ip.MR_X], prm[ip.MR_Y], prm[ip.MR_Z]
-    uhb = ua + qa * hz - ra * hy
-    vhb = va + ra * hx - pa * hz
-    whb = wa + pa * hy - qa * hx
+    uhb = ua - hub_du + qa * hz - ra * hy
+    vhb = va - hub_dv + ra * hx - pa * hz
+    whb = wa - hub_dw + pa * hy - qa * hx
     cg, sg = prm[ip.MR_COS_TILT], prm[ip.MR_SIN_TILT]
     uh = uhb * cg + whb * sg
     wh = -uhb * sg + whb * cg
@@ -77,9 +94,9 @@ def derivative(x, u, wind, prm, dx, aux):
 
     # ---- tail rotor: thrust axis n = (0, cos cant, -sin cant) (to starboard, canted up)
     tx, ty, tz = prm[ip.TR_X], prm[ip.TR_Y], prm[ip.TR_Z]
-    utb = ua + qa * tz - ra * ty
-    vtb = va + ra * tx - pa * tz
-    wtb = wa + pa * ty - qa * tx
+    utb = ua - tail_du + qa * tz - ra * ty
+    vtb = va - tail_dv + ra * tx - pa * tz
+    wtb = wa - tail_dw + pa * ty - qa * tx
     cc, sc = prm[ip.TR_COS_CANT], prm[ip.TR_SIN_CANT]
     v_ax = vtb * cc - wtb * sc
     w_in = vtb * sc + wtb * cc
@@ -102,10 +119,10 @@ def derivative(x, u, wind, prm, dx, aux):
     mm += f[4]
     mn += f[5]
     muz = wh / (prm[ip.MR_OMEGA] * prm[ip.MR_R])
-    f = tailplane_loads(ua, va, wa, pa, qa, ra, lam0, mu, muz, rho, prm)
+    f = tailplane_loads(ua - emp_du, va - emp_dv, wa - emp_dw, pa, qa, ra, lam0, mu, muz, rho, prm)
     fz += f[2]
     mm += f[4]
-    f = fin_loads(ua, va, wa, pa, qa, ra, rho, prm)
+    f = fin_loads(ua - emp_du, va - emp_dv, wa - emp_dw, pa, qa, ra, rho, prm)
     fy += f[1]
     ml += f[3]
     mn += f[5]

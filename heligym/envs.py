@@ -28,6 +28,7 @@ from . import tasks as tk
 from .aircraft import Aircraft, load_aircraft, pack_params
 from .dynamics import derivative
 from .trim import TrimResult, trim
+from .wind import WindConfig, WindField, make_field, parse_wind
 
 GROUND_ALTITUDE_M = 0.0
 STATE_INFO_NAMES = ("x", "y", "z", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
@@ -56,6 +57,7 @@ class EnvConfig:
     reward_weights: tuple = (0.4, 0.2, 0.2, 0.1, 0.1)
     max_attitude_deg: float = 60.0
     max_distance_m: float = 100.0
+    wind: WindConfig | None = None
 
     @property
     def dt(self) -> float:
@@ -108,8 +110,9 @@ def make_config(
     if phz % chz != 0:
         raise ValueError(f"physics_hz={phz} must be an integer multiple of control_hz={chz}")
     secs = _finite("max_episode_seconds", max_episode_seconds, positive=True)
-    if wind is not None:
-        raise ValueError(f"wind={wind!r}: wind models are not available yet; pass wind=None")
+    wind_cfg = parse_wind(wind)
+    if wind_cfg is not None and wind_cfg.is_calm:
+        wind_cfg = None
     noise = dict(reset_noise or {})
     for k, v in noise.items():
         if k not in NOISE_KEYS:
@@ -131,6 +134,7 @@ def make_config(
         reward_weights=tuple(reward_weights) if reward_weights is not None else EnvConfig.reward_weights,
         max_attitude_deg=_finite("max_attitude_deg", max_attitude_deg, positive=True),
         max_distance_m=_finite("max_distance_m", max_distance_m, positive=True),
+        wind=wind_cfg,
     )
     tk.make_task_row(kind, np.zeros(3), 0.0, 0.0, (0.0, 0.0), np.zeros(4), ac.control_ranges,
                      cfg.reward_scales, cfg.reward_weights)  # validates scales and weights
@@ -230,6 +234,21 @@ def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
     return np.clip(a, -1.0, 1.0)
 
 
+def make_wind_field(cfg: EnvConfig, n: int) -> WindField | None:
+    """The wind field for ``n`` rows of this configuration (None in calm air)."""
+    if cfg.wind is None:
+        return None
+    return make_field(cfg.wind, n, 1.0 / cfg.control_hz, pack_params(cfg.aircraft))
+
+
+def wind_info(wind: np.ndarray) -> dict[str, float]:
+    """info["wind"]: the air velocity at the main-rotor hub (NED, m/s) and the rotational
+    turbulence (body, rad/s)."""
+    h = cv.WIND_HUB
+    return {"n": float(wind[h]), "e": float(wind[h + 1]), "d": float(wind[h + 2]),
+            "p": float(wind[cv.WIND_P]), "q": float(wind[cv.WIND_Q]), "r": float(wind[cv.WIND_R])}
+
+
 def state_info(x: np.ndarray, aux: np.ndarray) -> dict[str, float]:
     """info["state"]: the physical state and rotor outputs as floats (SI units, rad)."""
     d = dict(zip(STATE_INFO_NAMES, x[list(_STATE_INFO_INDEX)].tolist()))
@@ -268,6 +287,7 @@ class HeliEnv(gym.Env):
         self._trim: TrimResult | None = None
         self._trail: deque = deque(maxlen=250)
         self._renderer = None
+        self._field = make_wind_field(self.config, 1)
 
     # -- gymnasium API -------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -278,13 +298,16 @@ class HeliEnv(gym.Env):
         self._trim = t
         self._action[0] = trim_action
         self._steps = 0
+        if self._field is not None:
+            self._field.reset_row(0, self.np_random, speed * cv.KT_TO_MPS, self.config.height_m, task[tk.T_PSI])
+            self._field.wind(-self._x[:, cv.ZD], self._wind)
         # outputs (rotor state, height) at the reset state: one derivative evaluation
         derivative(self._x[0], t.control_vector, self._wind[0], self._prm[0], np.empty(cv.N_STATE), self._aux[0])
         tk.env_observe(self._x, self._aux, self._task, self._action, self._obs, self._terms, self._reward)
         self._trail.clear()
         self._trail.append(self._x[0, cv.XN:cv.ZD + 1].copy())
         info = {"trim": t, "trim_action": trim_action.copy(), "state": state_info(self._x[0], self._aux[0]),
-                "time_s": 0.0}
+                "wind": wind_info(self._wind[0]), "time_s": 0.0}
         if self.render_mode == "human":
             self.render()
         return self._obs[0].astype(np.float32), info
@@ -293,10 +316,14 @@ class HeliEnv(gym.Env):
         a = check_action(action, (4,))
         self._action[0] = a
         cfg = self.config
+        if self._field is not None:  # wind at the start of the step, held over it
+            self._field.wind(-self._x[:, cv.ZD] - GROUND_ALTITUDE_M, self._wind)
         tk.env_step(self._x, self._action, self._wind, self._prm, self._task, cfg.dt, cfg.n_sub,
                     self._x_next, self._aux, self._obs, self._reward, self._terms, self._code)
         self._x, self._x_next = self._x_next, self._x
         self._steps += 1
+        if self._field is not None:
+            self._field.advance()
         code = int(self._code[0])
         terminated = code != tk.NOT_DONE
         truncated = (not terminated) and self._steps >= cfg.max_steps
@@ -305,6 +332,7 @@ class HeliEnv(gym.Env):
             "state": state_info(self._x[0], self._aux[0]),
             "reward_terms": dict(zip(tk.TERM_NAMES, self._terms[0].tolist())),
             "termination_reason": tk.TERMINATION_REASONS[code],
+            "wind": wind_info(self._wind[0]),
             "time_s": self._steps / cfg.control_hz,
         }
         if self.render_mode == "human":
@@ -367,3 +395,27 @@ class ForwardFlightEnv(HeliEnv):
     def __init__(self, render_mode: str | None = None, speed_kt: float = 80.0, height_m: float = 100.0,
                  **kwargs: Any) -> None:
         super().__init__(render_mode=render_mode, speed_kt=speed_kt, height_m=height_m, **kwargs)
+
+
+GUST_REJECTION_WIND = {
+    "turbulence": {"model": "dryden", "intensity": "moderate"},
+    "random_gusts": {"count": (1, 3), "amplitude_mps": (1.0, 4.0), "length_m": (15.0, 60.0), "start_s": (2.0, 25.0)},
+}
+
+
+class GustRejectionEnv(HeliEnv):
+    """Hold hover (``speed_kt=0``, default) or level flight at ``speed_kt`` in wind.
+
+    Default wind: moderate Dryden turbulence plus 1-3 randomly scheduled 1-cosine gusts of
+    1-4 m/s over 15-60 m in random directions (``GUST_REJECTION_WIND``); same reward as
+    Hover-v0 / ForwardFlight-v0.
+    """
+
+    def __init__(self, render_mode: str | None = None, speed_kt: float = 0.0, height_m: float | None = None,
+                 wind: Any = "default", **kwargs: Any) -> None:
+        speed = _finite("speed_kt", speed_kt, nonneg=True)
+        self.kind = tk.KIND_FORWARD if speed > 0 else tk.KIND_HOVER
+        if height_m is None:
+            height_m = 100.0 if speed > 0 else 20.0
+        super().__init__(render_mode=render_mode, speed_kt=speed, height_m=height_m,
+                         wind=GUST_REJECTION_WIND if isinstance(wind, str) and wind == "default" else wind, **kwargs)

@@ -29,11 +29,13 @@ _LONG = (0, 1, 2, 3)
 
 @dataclass(frozen=True)
 class LinearModel:
-    """x_dot = A x + B u about ``trim`` (states ``state_names``, inputs ``control_names``)."""
+    """x_dot = A x + B u (+ B_wind w) about ``trim`` (states ``state_names``, inputs
+    ``control_names``; ``w`` a uniform wind perturbation, earth axes NED, m/s)."""
 
     A: np.ndarray
     B: np.ndarray
     trim: TrimResult
+    B_wind: np.ndarray | None = None  # (8, 3): response to a uniform wind, NED m/s
     state_names: tuple[str, ...] = LIN_STATE_NAMES
     control_names: tuple[str, ...] = LIN_CONTROL_NAMES
 
@@ -132,4 +134,14 @@ def linearize(aircraft: "Aircraft | str", trim_result: TrimResult) -> LinearMode
         derivative(x0, up, wind, prm, dxp, aux)
         derivative(x0, um, wind, prm, dxm, aux)
         b[:, j] = (dxp[idx] - dxm[idx]) / (2 * _STEP_U)
-    return LinearModel(A=a, B=b, trim=trim_result)
+    bw = np.empty((8, 3))
+    for j in range(3):
+        wp = wind.copy()
+        wm = wind.copy()
+        for base in (cv.WIND_N, cv.WIND_HUB, cv.WIND_TAIL, cv.WIND_EMP):
+            wp[base + j] += _STEP[cv.U]
+            wm[base + j] -= _STEP[cv.U]
+        derivative(x0, u0, wp, prm, dxp, aux)
+        derivative(x0, u0, wm, prm, dxm, aux)
+        bw[:, j] = (dxp[idx] - dxm[idx]) / (2 * _STEP[cv.U])
+    return LinearModel(A=a, B=b, trim=trim_result, B_wind=bw)

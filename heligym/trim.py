@@ -160,8 +160,7 @@ def trim(
     wind_ned = np.zeros(3) if wind_ned_mps is None else np.asarray(wind_ned_mps, dtype=float)
     if wind_ned.shape != (3,) or not np.all(np.isfinite(wind_ned)):
         raise ValueError(f"wind_ned_mps={wind_ned_mps!r} must be 3 finite numbers (m/s)")
-    wind = np.zeros(cv.N_WIND)
-    wind[:3] = wind_ned
+    wind = cv.uniform_wind(wind_ned)
     v_h = speed_kt * cv.KT_TO_MPS
     vc = float(climb_rate_mps)
     beta = math.radians(sideslip_deg)

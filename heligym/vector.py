@@ -29,8 +29,10 @@ from .envs import (
     TrimCache,
     check_action,
     check_reset_options,
+    _finite,
     initial_condition,
     make_config,
+    make_wind_field,
 )
 
 
@@ -79,6 +81,7 @@ class HeliVectorEnv(VectorEnv):
         self._rngs: list[np.random.Generator] = [np.random.default_rng() for _ in range(n)]
         self._trim_actions = np.zeros((n, 4), np.float32)
         self._options: dict | None = None
+        self._field = make_wind_field(self.config, n)
 
     def _reset_row(self, i: int, options: dict | None) -> None:
         speed, randomize = check_reset_options(self.config, options)
@@ -87,6 +90,12 @@ class HeliVectorEnv(VectorEnv):
         self._action[i] = trim_action
         self._trim_actions[i] = trim_action
         self._steps[i] = 0
+        if self._field is not None:
+            self._field.reset_row(i, self._rngs[i], speed * cv.KT_TO_MPS, self.config.height_m, task[tk.T_PSI])
+            sl = slice(i, i + 1)
+            w = np.zeros((self.num_envs, cv.N_WIND))
+            self._field.wind(-self._x[:, cv.ZD], w)
+            self._wind[sl] = w[sl]
         derivative(self._x[i], t.control_vector, self._wind[i], self._prm[i], np.empty(cv.N_STATE), self._aux[i])
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
@@ -107,10 +116,14 @@ class HeliVectorEnv(VectorEnv):
         a = check_action(actions, (self.num_envs, 4))
         self._action[:] = a
         cfg = self.config
+        if self._field is not None:
+            self._field.wind(-self._x[:, cv.ZD], self._wind)
         tk.env_step_parallel(self._x, self._action, self._wind, self._prm, self._task, cfg.dt, cfg.n_sub,
                              self._x_next, self._aux, self._obs, self._reward, self._terms, self._code)
         self._x, self._x_next = self._x_next, self._x
         self._steps += 1
+        if self._field is not None:
+            self._field.advance()
         terminated = self._code != tk.NOT_DONE
         truncated = ~terminated & (self._steps >= cfg.max_steps)
         reasons = np.array(tk.TERMINATION_REASONS, dtype=object)[self._code]
@@ -134,6 +147,8 @@ class HeliVectorEnv(VectorEnv):
             "state": self._state_info(),
             "reward_terms": {k: self._terms[:, j].copy() for j, k in enumerate(tk.TERM_NAMES)},
             "termination_reason": reasons,
+            "wind": {k: self._wind[:, j].copy() for k, j in (("n", cv.WIND_HUB), ("e", cv.WIND_HUB + 1),
+                     ("d", cv.WIND_HUB + 2), ("p", cv.WIND_P), ("q", cv.WIND_Q), ("r", cv.WIND_R))},
             **extra,
         }
         return self._obs.astype(np.float32), self._reward.copy(), terminated, truncated, info
@@ -169,3 +184,16 @@ class ForwardFlightVectorEnv(HeliVectorEnv):
 
     def __init__(self, num_envs: int = 1, speed_kt: float = 80.0, height_m: float = 100.0, **kwargs: Any) -> None:
         super().__init__(num_envs=num_envs, speed_kt=speed_kt, height_m=height_m, **kwargs)
+
+
+class GustRejectionVectorEnv(HeliVectorEnv):
+    """Vector version of ``GustRejectionEnv``."""
+
+    def __init__(self, num_envs: int = 1, speed_kt: float = 0.0, height_m: float | None = None,
+                 wind: Any = "default", **kwargs: Any) -> None:
+        speed = _finite("speed_kt", speed_kt, nonneg=True)
+        self.kind = tk.KIND_FORWARD if speed > 0 else tk.KIND_HOVER
+        if height_m is None:
+            height_m = 100.0 if speed > 0 else 20.0
+        super().__init__(num_envs=num_envs, speed_kt=speed, height_m=height_m,
+                         wind=GUST_REJECTION_WIND if isinstance(wind, str) and wind == "default" else wind, **kwargs)

@@ -48,7 +48,7 @@ def test_batch_equals_single_runs_bit_for_bit(bo105, uh60a):
     n = len(trims)
     x = np.array([t.state for t in trims])
     prm = np.array([t.params for t in trims])
-    wind = rng.normal(0, 2.0, (n, cv.N_WIND)) * np.array([1, 1, 1, 0.01, 0.01, 0.01])
+    wind = rng.normal(0, 2.0, (n, cv.N_WIND)) * np.array([1, 1, 1, 0.01, 0.01, 0.01] + [1] * 9)
     xb = x.copy()
     xs = x.copy()
     for _ in range(50):
