@@ -24,12 +24,13 @@ from .aircraft import pack_params
 from .dynamics import derivative
 from .envs import (
     _STATE_INFO_INDEX,
+    GUST_REJECTION_WIND,
     OUTPUT_INFO_NAMES,
     STATE_INFO_NAMES,
     TrimCache,
+    _finite,
     check_action,
     check_reset_options,
-    _finite,
     initial_condition,
     make_config,
     make_wind_field,

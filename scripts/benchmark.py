@@ -50,11 +50,17 @@ def env_rows(quick: bool) -> list:
     _env_rate(hover, 200)
     r_heli = _env_rate(hover, n)
     r_cart = _env_rate(gym.make("CartPole-v1"), n)
+    gust = gym.make("heligym/GustRejection-v0")
+    _env_rate(gust, 200)
+    r_gust = _env_rate(gust, n)
     out.append(("gym.make('heligym/Hover-v0'), random actions", 1e6 / r_heli, "us/step", r_heli))
     out.append(("gym.make('CartPole-v1'), random actions", 1e6 / r_cart, "us/step", r_cart))
     out.append(("  ratio heligym / CartPole", r_heli / r_cart, "", r_heli / r_cart))
-    for nb in ((64, 1024) if quick else (64, 1024, 4096)):
-        venv = gym.make_vec("heligym/Hover-v0", num_envs=nb, vectorization_mode="vector_entry_point")
+    out.append(("gym.make('heligym/GustRejection-v0') (turbulence on)", 1e6 / r_gust, "us/step", r_gust))
+    cases = [("heligym/Hover-v0", nb) for nb in ((64, 1024) if quick else (64, 1024, 4096))]
+    cases.append(("heligym/GustRejection-v0", 1024 if quick else 4096))
+    for env_id, nb in cases:
+        venv = gym.make_vec(env_id, num_envs=nb, vectorization_mode="vector_entry_point")
         venv.reset(seed=0)
         rng = np.random.default_rng(0)
         acts = rng.uniform(-1, 1, (8, nb, 4)).astype(np.float32)
@@ -64,8 +70,10 @@ def env_rows(quick: bool) -> list:
         for k in range(reps):
             venv.step(acts[k % 8])
         rate = nb * reps / (time.perf_counter() - t)
-        out.append((f"vector env N = {nb}, random actions", 1e6 * nb / rate, "us/step", rate))
-        out.append((f"  ratio vector N = {nb} / single env", rate / r_heli, "", rate / r_heli))
+        name = env_id.split("/")[1]
+        out.append((f"vector {name} N = {nb}, random actions", 1e6 * nb / rate, "us/step", rate))
+        base = r_gust if "Gust" in env_id else r_heli
+        out.append((f"  ratio vector N = {nb} / single env", rate / base, "", rate / base))
     return out
 
 

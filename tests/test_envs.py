@@ -128,7 +128,10 @@ def test_out_of_range_actions_are_clipped():
     (dict(max_episode_seconds=-1.0), ValueError, "max_episode_seconds=-1.0"),
     (dict(render_mode="ascii"), ValueError, "render_mode='ascii'"),
     (dict(reset_noise={"spin": 1.0}), ValueError, "reset_noise key 'spin'"),
-    (dict(wind={"model": "dryden"}), ValueError, "wind="),
+    (dict(wind={"model": "dryden"}), ValueError, "wind: unknown key 'model'"),
+    (dict(wind={"turbulence": {"model": "kolmogorov"}}), ValueError, "wind.turbulence.model='kolmogorov'"),
+    (dict(wind={"turbulence": {"sigma_mps": -1.0}}), ValueError, r"wind.turbulence.sigma_mps=-1.0"),
+    (dict(wind={"gusts": [{"amplitude_mps": 3.0, "length_m": 0.0}]}), ValueError, r"wind.gusts\[0\].length_m=0.0"),
     (dict(speed_kt=80.0), ValueError, "speed_kt is not a Hover-v0 keyword"),
     (dict(colour="red"), TypeError, "colour"),
 ])
