@@ -1,4 +1,58 @@
-"""Baseline agents and training glue for heligym (stable-baselines3 adapter; controllers next).
+"""Baseline agents for heligym: one interface, one factory.
 
-``heligym`` never imports this package; it imports ``heligym``.
+Every agent has ``act(obs, info) -> action`` (float32 sticks, shape (4,) for a single env or
+(N, 4) for a vector env) and ``reset()``. ``make_agent(name_or_path, env)`` builds one:
+``"lqr"`` (scheduled discrete LQR with integral action), ``"trim"`` (holds the trim sticks),
+``"random"`` (uniform sticks, seeded). ``heligym`` never imports this package.
 """
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .lqr import LQRAgent
+
+
+class TrimHoldAgent:
+    """Holds the reset's trim sticks (open loop); the reference for "no control"."""
+
+    def __init__(self, env) -> None:
+        self._a: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self._a = None
+
+    def act(self, obs, info) -> np.ndarray:
+        if self._a is None or "trim_action" in info:
+            self._a = np.asarray(info["trim_action"], dtype=np.float32).copy()
+        return self._a
+
+
+class RandomAgent:
+    """Uniform random sticks in [-1, 1], from its own seeded generator."""
+
+    def __init__(self, env, seed: int = 0) -> None:
+        self._rng = np.random.default_rng(seed)
+        self._seed = seed
+
+    def reset(self) -> None:
+        pass
+
+    def act(self, obs, info) -> np.ndarray:
+        shape = np.shape(obs)[:-1] + (4,)
+        return self._rng.uniform(-1.0, 1.0, shape).astype(np.float32)
+
+
+AGENTS = {"lqr": LQRAgent, "trim": TrimHoldAgent, "random": RandomAgent}
+
+
+def make_agent(name_or_path: str, env, **kwargs: Any):
+    """Build the agent ``name_or_path`` for ``env`` (a single or vector heligym env)."""
+    if name_or_path in AGENTS:
+        return AGENTS[name_or_path](env, **kwargs)
+    raise ValueError(f"agent={name_or_path!r} is unknown; expected one of {tuple(AGENTS)}")
+
+
+__all__ = ["AGENTS", "LQRAgent", "RandomAgent", "TrimHoldAgent", "make_agent"]

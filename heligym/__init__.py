@@ -6,7 +6,7 @@ Not the older, unrelated ``heli-gym`` project, which also imports as ``heligym``
 from __future__ import annotations
 
 from .aircraft import Aircraft, AircraftError, load_aircraft, pack_params
-from .linearize import LinearModel, linearize
+from .linearize import LinearModel, linearize, linearize_full
 from .trim import TrimError, TrimResult, trim, trim_sweep
 
 __version__ = "0.1.0"
@@ -37,6 +37,7 @@ __all__ = [
     "TrimResult",
     "load_aircraft",
     "linearize",
+    "linearize_full",
     "pack_params",
     "trim",
     "trim_sweep",

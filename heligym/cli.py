@@ -1,9 +1,11 @@
-"""Command line: ``heligym trim``, ``heligym linearize`` and ``heligym aircraft``.
+"""Command line: ``heligym trim``, ``heligym linearize``, ``heligym gust`` and ``heligym aircraft``.
 
 Examples::
 
     heligym trim bo105 --speed-kt 0 40 80 120 --csv trim.csv --plot trim.png
     heligym linearize bo105 --speed-kt 60 --json lin.json
+    heligym gust bo105 --speed-kt 80 --amplitude-mps 3 --length-m 40 --csv gust.csv --plot gust.png
+    heligym gust bo105 --monte-carlo 16 --intensity moderate --seconds 10 --json mc.json
     heligym aircraft
 
 Bad input (unknown aircraft, untrimmable condition, invalid number) prints
@@ -21,6 +23,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .aircraft import BUNDLED, AircraftError, load_aircraft
+from .gust import MC_COLUMNS, SUMMARY_COLUMNS, gust_response, monte_carlo, monte_carlo_rows
 from .linearize import LinearModel, linearize
 from .trim import TrimError, TrimResult, trim, trim_sweep
 
@@ -253,9 +256,155 @@ def cmd_aircraft(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with the ``trim``, ``linearize`` and ``aircraft`` subcommands."""
-    p = _Parser(prog="heligym", description="Helicopter flight dynamics: trim and linearization.")
+# options of a single discrete-gust run (not valid with --monte-carlo); attribute -> flag
+_GUST_ONLY = {"shape": "--shape", "amplitude_mps": "--amplitude-mps", "direction": "--direction",
+              "length_m": "--length-m", "duration_s": "--duration-s", "start_s": "--start-s",
+              "no_penetration": "--no-penetration", "csv": "--csv", "plot": "--plot", "dt_s": "--dt-s",
+              "altitude_m": "--altitude-m"}
+_MC_ONLY = {"intensity": "--intensity", "model": "--model", "seed": "--seed"}
+
+
+def _direction_arg(text: str):
+    """A gust direction: a name (up, down, north, ...) or a NED vector "n,e,d"."""
+    if "," in text:
+        try:
+            return [float(v) for v in text.split(",")]
+        except ValueError:
+            raise ValueError(f"--direction={text!r}: a NED vector is three numbers n,e,d") from None
+    return text
+
+
+def cmd_gust(args: argparse.Namespace) -> int:
+    """``heligym gust``: open-loop discrete-gust response (table, CSV, PNG, JSON), or with
+    ``--monte-carlo N`` turbulence runs of the vector env (RMS/peak percentile table, JSON)."""
+    if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):
+        raise ValueError(f"--seconds={args.seconds!r} must be a positive number")
+    if args.monte_carlo is not None:
+        bad = [flag for attr, flag in _GUST_ONLY.items() if getattr(args, attr) not in (None, False)]
+        if bad:
+            raise ValueError(f"{', '.join(bad)}: for a single gust run only, not with --monte-carlo")
+        if args.monte_carlo < 1:
+            raise ValueError(f"--monte-carlo={args.monte_carlo} must be a positive number of seeds")
+        ac = load_aircraft(args.aircraft)
+        try:
+            res = monte_carlo(ac, speed_kt=args.speed_kt, intensity=args.intensity or "moderate",
+                              model=args.model or "dryden", seeds=args.monte_carlo,
+                              duration_s=args.seconds if args.seconds is not None else 10.0,
+                              seed=args.seed if args.seed is not None else 0, height_m=args.height_agl_m)
+        except RecursionError:  # see cmd_trim
+            raise _no_trim(ac.name, [args.speed_kt]) from None
+        print(f"{res['aircraft']} open loop at trim, {res['speed_kt']:g} kt, height {res['height_m']:g} m, "
+              f"{res['intensity']} {res['model']} turbulence, {res['n_envs']} seeds from {res['seed']}, "
+              f"{res['duration_s']:g} s at {res['dt_s']:g} s steps")
+        reasons = sorted({r for r in res["per_env"]["termination_reason"] if r})
+        print(f"terminated early: {res['n_terminated']} of {res['n_envs']}"
+              + (f" ({', '.join(reasons)}; recorded up to termination)" if reasons else ""))
+        print("deviations from trim (SI units, rad; x y z: position minus the trimmed straight path); "
+              "across seeds: mean and 5/50/95 percentiles of each run's RMS and peak |deviation|")
+        rows = monte_carlo_rows(res)
+        print(format_table(MC_COLUMNS, [[r[c] for c in MC_COLUMNS] for r in rows]))
+        if args.json:
+            _write_json(args.json, _json_tree(res))
+        return 0
+    bad = [flag for attr, flag in _MC_ONLY.items() if getattr(args, attr) is not None]
+    if bad:
+        raise ValueError(f"{', '.join(bad)}: for --monte-carlo runs only")
+    gust = {"shape": args.shape or "1-cosine", "direction": _direction_arg(args.direction or "up"),
+            "amplitude_mps": 1.0 if args.amplitude_mps is None else args.amplitude_mps,
+            "start_s": 0.5 if args.start_s is None else args.start_s}
+    if args.duration_s is not None:
+        gust["duration_s"] = args.duration_s
+    elif args.length_m is not None:
+        gust["length_m"] = args.length_m
+    elif gust["shape"] != "step":
+        gust["length_m"] = 40.0
+    ac = load_aircraft(args.aircraft)
+    try:
+        r = gust_response(ac, speed_kt=args.speed_kt, altitude_m=args.altitude_m or 0.0,
+                          height_agl_m=args.height_agl_m, gust=gust,
+                          duration_s=args.seconds if args.seconds is not None else 5.0,
+                          dt=args.dt_s if args.dt_s is not None else 0.01, penetration=not args.no_penetration)
+    except RecursionError:  # see cmd_trim
+        raise _no_trim(ac.name, [args.speed_kt]) from None
+    print(r.description)
+    if r.status != 0:
+        print(f"the state diverged at t = {r.t[-1]:.2f} s; the run stopped there")
+    print("peak change from trim and its time, nonlinear and linear model (SI units, rad; "
+          "'-': not in the linear model)")
+    rows = r.summary()
+    print(format_table(SUMMARY_COLUMNS, [[row[c] for c in SUMMARY_COLUMNS] for row in rows]))
+    if args.csv:
+        r.to_csv(args.csv)
+    if args.plot:
+        r.plot(args.plot)
+    if args.json:
+        _write_json(args.json, {"description": r.description, "aircraft": r.aircraft, "speed_kt": r.speed_kt,
+                                "altitude_m": r.altitude_m, "gust": gust, "penetration": r.penetration,
+                                "dt_s": r.dt, "duration_s": float(r.t[-1]), "status": r.status,
+                                "summary": [{k: _json_value(v) for k, v in row.items()} for row in rows]})
+    return 0
+
+
+def _json_tree(obj):
+    """``_json_value`` applied through nested dicts and lists."""
+    if isinstance(obj, dict):
+        return {k: _json_tree(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_tree(v) for v in obj]
+    return _json_value(obj)
+
+
+def _add_gust_parser(sub, aircraft_help: str) -> None:
+    """The ``gust`` subcommand's arguments."""
+    from .wind import GUST_SHAPES, TURBULENCE_MODELS, W20_KT
+
+    g = sub.add_parser("gust", help="open-loop response to a discrete gust, or --monte-carlo turbulence runs",
+                       description="Trim, then fly open loop (controls held at trim) through a discrete gust "
+                       "in calm air: prints the peak changes of the nonlinear and the linearized model. With "
+                       "--monte-carlo N: N seeded turbulence runs of the vector GustRejection-v0 env at the trim "
+                       "action, RMS/peak deviation percentiles.")
+    g.add_argument("aircraft", help=aircraft_help)
+    g.add_argument("--speed-kt", type=float, default=80.0, metavar="V", help="true airspeed, kt (default 80)")
+    g.add_argument("--altitude-m", type=float, default=None, metavar="H", help="altitude (ISA), m (default 0)")
+    g.add_argument("--height-agl-m", type=float, default=None, metavar="H",
+                   help="height above ground, m (gust run: ground effect; default none. --monte-carlo: the "
+                   "env's height, default 100 in forward flight, 20 in hover)")
+    g.add_argument("--shape", choices=GUST_SHAPES, default=None, help="gust shape (default 1-cosine)")
+    g.add_argument("--amplitude-mps", type=float, default=None, metavar="A", help="gust amplitude, m/s (default 1)")
+    g.add_argument("--direction", default=None, metavar="DIR",
+                   help="up, down, north, south, east, west or a NED vector n,e,d (default up)")
+    ext = g.add_mutually_exclusive_group()
+    ext.add_argument("--length-m", type=float, default=None, metavar="L",
+                     help="gust length, m, converted with the airspeed (default 40)")
+    ext.add_argument("--duration-s", type=float, default=None, metavar="D", help="gust duration, s")
+    g.add_argument("--start-s", type=float, default=None, metavar="S",
+                   help="time the gust reaches the c.g., s (default 0.5)")
+    g.add_argument("--seconds", type=float, default=None, metavar="T",
+                   help="simulated time, s (default 5; --monte-carlo: 10)")
+    g.add_argument("--dt-s", type=float, default=None, metavar="DT", help="integration step, s (default 0.01)")
+    g.add_argument("--no-penetration", action="store_true",
+                   help="the gust reaches every part at once (default: each part at its own time)")
+    g.add_argument("--csv", metavar="FILE", help="write the time history as CSV")
+    g.add_argument("--plot", metavar="FILE.png", help="write a PNG of the response")
+    g.add_argument("--json", metavar="FILE", help="write the summary (or the Monte-Carlo result) as JSON")
+    g.add_argument("--monte-carlo", type=int, default=None, metavar="N",
+                   help="run N seeded turbulence flights instead of one gust")
+    g.add_argument("--intensity", choices=tuple(W20_KT), default=None,
+                   help="--monte-carlo turbulence intensity (default moderate)")
+    g.add_argument("--model", choices=TURBULENCE_MODELS, default=None,
+                   help="--monte-carlo turbulence model (default dryden)")
+    g.add_argument("--seed", type=int, default=None, metavar="S",
+                   help="--monte-carlo first seed (sub-env i: S + i; default 0)")
+    g.set_defaults(func=cmd_gust)
+
+
+def build_parser(extra=None) -> argparse.ArgumentParser:
+    """The argument parser with the ``trim``, ``linearize``, ``gust`` and ``aircraft`` subcommands.
+
+    ``extra(subparsers)`` may add more subcommands (the ``agents`` package adds ``fly``; this
+    package never imports it).
+    """
+    p = _Parser(prog="heligym", description="Helicopter flight dynamics: trim, linearization and gust response.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     aircraft_help = "bundled aircraft name (" + ", ".join(BUNDLED) + ") or path to a TOML file"
 
@@ -279,14 +428,18 @@ def build_parser() -> argparse.ArgumentParser:
     lin.add_argument("--csv", metavar="FILE", help="write the eigenvalue table as CSV")
     lin.set_defaults(func=cmd_linearize)
 
+    _add_gust_parser(sub, aircraft_help)
+
     a = sub.add_parser("aircraft", help="list the bundled aircraft")
     a.set_defaults(func=cmd_aircraft)
+    if extra is not None:
+        extra(sub)
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def main(argv: Sequence[str] | None = None, extra=None) -> int:
     """Run the command line; returns the exit code (0 ok, 2 bad input or failed trim)."""
-    parser = build_parser()
+    parser = build_parser(extra)
     try:
         args = parser.parse_args(argv)
     except _UsageError as exc:

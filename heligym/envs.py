@@ -249,6 +249,12 @@ def wind_info(wind: np.ndarray) -> dict[str, float]:
             "p": float(wind[cv.WIND_P]), "q": float(wind[cv.WIND_Q]), "r": float(wind[cv.WIND_R])}
 
 
+def target_info(task: np.ndarray) -> dict[str, float]:
+    """info["target"]: the task's target point (NED, m), heading (rad) and airspeed (m/s)."""
+    return {"x": float(task[tk.T_XN]), "y": float(task[tk.T_YE]), "z": float(task[tk.T_ZD]),
+            "psi": float(task[tk.T_PSI]), "speed_mps": float(task[tk.T_SPEED])}
+
+
 def state_info(x: np.ndarray, aux: np.ndarray) -> dict[str, float]:
     """info["state"]: the physical state and rotor outputs as floats (SI units, rad)."""
     d = dict(zip(STATE_INFO_NAMES, x[list(_STATE_INFO_INDEX)].tolist()))
@@ -300,14 +306,14 @@ class HeliEnv(gym.Env):
         self._steps = 0
         if self._field is not None:
             self._field.reset_row(0, self.np_random, speed * cv.KT_TO_MPS, self.config.height_m, task[tk.T_PSI])
-            self._field.wind(-self._x[:, cv.ZD], self._wind)
+            self._field.wind(-self._x[:, cv.ZD] - GROUND_ALTITUDE_M, self._wind)
         # outputs (rotor state, height) at the reset state: one derivative evaluation
         derivative(self._x[0], t.control_vector, self._wind[0], self._prm[0], np.empty(cv.N_STATE), self._aux[0])
         tk.env_observe(self._x, self._aux, self._task, self._action, self._obs, self._terms, self._reward)
         self._trail.clear()
         self._trail.append(self._x[0, cv.XN:cv.ZD + 1].copy())
         info = {"trim": t, "trim_action": trim_action.copy(), "state": state_info(self._x[0], self._aux[0]),
-                "wind": wind_info(self._wind[0]), "time_s": 0.0}
+                "wind": wind_info(self._wind[0]), "target": target_info(self._task[0]), "time_s": 0.0}
         if self.render_mode == "human":
             self.render()
         return self._obs[0].astype(np.float32), info
@@ -333,6 +339,7 @@ class HeliEnv(gym.Env):
             "reward_terms": dict(zip(tk.TERM_NAMES, self._terms[0].tolist())),
             "termination_reason": tk.TERMINATION_REASONS[code],
             "wind": wind_info(self._wind[0]),
+            "target": target_info(self._task[0]),
             "time_s": self._steps / cfg.control_hz,
         }
         if self.render_mode == "human":

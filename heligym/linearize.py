@@ -145,3 +145,37 @@ def linearize(aircraft: "Aircraft | str", trim_result: TrimResult) -> LinearMode
         derivative(x0, u0, wm, prm, dxm, aux)
         bw[:, j] = (dxp[idx] - dxm[idx]) / (2 * _STEP[cv.U])
     return LinearModel(A=a, B=b, trim=trim_result, B_wind=bw)
+
+
+def linearize_full(trim_result: TrimResult) -> tuple[np.ndarray, np.ndarray]:
+    """Central-difference Jacobians (A (12, 12), B (12, 4)) of the full state derivative,
+    state order ``conventions.STATE_NAMES`` (with NED position and heading), about a trim.
+
+    For controllers that regulate position and heading as well as the rigid-body states.
+    """
+    x0 = trim_result.state
+    u0 = trim_result.control_vector
+    wind, prm = trim_result.wind, trim_result.params
+    dxp = np.empty(cv.N_STATE)
+    dxm = np.empty(cv.N_STATE)
+    aux = np.empty(cv.N_AUX)
+    a = np.empty((cv.N_STATE, cv.N_STATE))
+    b = np.empty((cv.N_STATE, 4))
+    steps = [_STEP.get(i, 1e-3) for i in range(cv.N_STATE)]
+    for j in range(cv.N_STATE):
+        xp = x0.copy()
+        xm = x0.copy()
+        xp[j] += steps[j]
+        xm[j] -= steps[j]
+        derivative(xp, u0, wind, prm, dxp, aux)
+        derivative(xm, u0, wind, prm, dxm, aux)
+        a[:, j] = (dxp - dxm) / (2 * steps[j])
+    for j in range(4):
+        up = u0.copy()
+        um = u0.copy()
+        up[j] += _STEP_U
+        um[j] -= _STEP_U
+        derivative(x0, up, wind, prm, dxp, aux)
+        derivative(x0, um, wind, prm, dxm, aux)
+        b[:, j] = (dxp - dxm) / (2 * _STEP_U)
+    return a, b

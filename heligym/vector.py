@@ -24,6 +24,7 @@ from .aircraft import pack_params
 from .dynamics import derivative
 from .envs import (
     _STATE_INFO_INDEX,
+    GROUND_ALTITUDE_M,
     GUST_REJECTION_WIND,
     OUTPUT_INFO_NAMES,
     STATE_INFO_NAMES,
@@ -95,7 +96,7 @@ class HeliVectorEnv(VectorEnv):
             self._field.reset_row(i, self._rngs[i], speed * cv.KT_TO_MPS, self.config.height_m, task[tk.T_PSI])
             sl = slice(i, i + 1)
             w = np.zeros((self.num_envs, cv.N_WIND))
-            self._field.wind(-self._x[:, cv.ZD], w)
+            self._field.wind(-self._x[:, cv.ZD] - GROUND_ALTITUDE_M, w)
             self._wind[sl] = w[sl]
         derivative(self._x[i], t.control_vector, self._wind[i], self._prm[i], np.empty(cv.N_STATE), self._aux[i])
 
@@ -110,7 +111,7 @@ class HeliVectorEnv(VectorEnv):
             self._reset_row(i, options)
         self._needs_reset[:] = False
         tk.env_observe_parallel(self._x, self._aux, self._task, self._action, self._obs, self._terms, self._reward)
-        info = {"trim_action": self._trim_actions.copy(), "state": self._state_info()}
+        info = {"trim_action": self._trim_actions.copy(), "state": self._state_info(), "target": self._target_info()}
         return self._obs.astype(np.float32), info
 
     def step(self, actions):
@@ -118,7 +119,7 @@ class HeliVectorEnv(VectorEnv):
         self._action[:] = a
         cfg = self.config
         if self._field is not None:
-            self._field.wind(-self._x[:, cv.ZD], self._wind)
+            self._field.wind(-self._x[:, cv.ZD] - GROUND_ALTITUDE_M, self._wind)
         tk.env_step_parallel(self._x, self._action, self._wind, self._prm, self._task, cfg.dt, cfg.n_sub,
                              self._x_next, self._aux, self._obs, self._reward, self._terms, self._code)
         self._x, self._x_next = self._x_next, self._x
@@ -148,6 +149,7 @@ class HeliVectorEnv(VectorEnv):
             "state": self._state_info(),
             "reward_terms": {k: self._terms[:, j].copy() for j, k in enumerate(tk.TERM_NAMES)},
             "termination_reason": reasons,
+            "target": self._target_info(),
             "wind": {k: self._wind[:, j].copy() for k, j in (("n", cv.WIND_HUB), ("e", cv.WIND_HUB + 1),
                      ("d", cv.WIND_HUB + 2), ("p", cv.WIND_P), ("q", cv.WIND_Q), ("r", cv.WIND_R))},
             **extra,
@@ -160,6 +162,10 @@ class HeliVectorEnv(VectorEnv):
             sl = slice(int(i), int(i) + 1)  # basic slice: the kernel writes into the arrays
             tk.env_observe(self._x[sl], self._aux[sl], self._task[sl], self._action[sl],
                            self._obs[sl], self._terms[sl], self._reward[sl])
+
+    def _target_info(self) -> dict[str, np.ndarray]:
+        return {k: self._task[:, j].copy() for k, j in (("x", tk.T_XN), ("y", tk.T_YE), ("z", tk.T_ZD),
+                                                        ("psi", tk.T_PSI), ("speed_mps", tk.T_SPEED))}
 
     def _state_info(self) -> dict[str, np.ndarray]:
         d = {k: self._x[:, j].copy() for k, j in zip(STATE_INFO_NAMES, _STATE_INFO_INDEX)}

@@ -55,8 +55,11 @@ EXCEEDANCE_SIGMA_FTPS = {
     1e-5: [15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1],
     1e-6: [18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2],
 }
-# intensity names -> exceedance column, as labelled in the reference table
-INTENSITY_EXCEEDANCE = {"light": 2e-1, "moderate": 1e-2, "severe": 1e-4}
+# intensity names -> probability of exceedance, MIL-F-8785C sec. 3.7.2.2 (light 10^-2, moderate
+# 10^-3, severe 10^-5; MATLAB's Aerospace Blockset uses the same). The column labels in the
+# reference file (copied from heli-gym's code, marked "recalled") pair the names with
+# 2e-1/1e-2/1e-4 instead; the specification is followed here.
+INTENSITY_EXCEEDANCE = {"light": 1e-2, "moderate": 1e-3, "severe": 1e-5}
 TURBULENCE_MODELS = ("dryden", "von_karman")
 GUST_SHAPES = ("1-cosine", "full-cosine", "step", "ramp")
 DIRECTIONS = {
@@ -64,6 +67,7 @@ DIRECTIONS = {
     "south": (-1.0, 0.0, 0.0), "east": (0.0, 1.0, 0.0), "west": (0.0, -1.0, 0.0),
 }
 _SHAPE_CODE = {s: i for i, s in enumerate(GUST_SHAPES)}
+MAX_GUSTS = 8  # gusts per episode (fixed + random)
 
 
 class WindError(ValueError):
@@ -170,13 +174,14 @@ def parse_gust(where: str, g: Any) -> Gust:
     start = _num(f"{where}.start_s", g.get("start_s", 0.0), nonneg=True)
     dur = g.get("duration_s")
     length = g.get("length_m")
-    if shape != "step":
-        if (dur is None) == (length is None):
-            raise WindError(f"{where}: give exactly one of duration_s or length_m for a {shape!r} gust")
-        if dur is not None:
-            dur = _num(f"{where}.duration_s", dur, positive=True)
-        if length is not None:
-            length = _num(f"{where}.length_m", length, positive=True)
+    if dur is not None and length is not None:
+        raise WindError(f"{where}: give exactly one of duration_s or length_m, not both")
+    if dur is not None:
+        dur = _num(f"{where}.duration_s", dur, positive=True)
+    if length is not None:
+        length = _num(f"{where}.length_m", length, positive=True)
+    if shape != "step" and dur is None and length is None:
+        raise WindError(f"{where}: give exactly one of duration_s or length_m for a {shape!r} gust")
     return Gust(shape, amp, _direction(f"{where}.direction", g.get("direction", "up")), start, dur, length)
 
 
@@ -201,7 +206,10 @@ def parse_wind(config: "WindConfig | dict | None") -> WindConfig | None:
         if "ned_mps" in s:
             if "speed_mps" in s or "from_deg" in s:
                 raise WindError("wind.steady: give ned_mps or speed_mps/from_deg, not both")
-            v = np.asarray(s["ned_mps"], dtype=float)
+            try:
+                v = np.asarray(s["ned_mps"], dtype=float)
+            except (TypeError, ValueError):
+                v = np.full(1, np.nan)
             if v.shape != (3,) or not np.all(np.isfinite(v)):
                 raise WindError(f"wind.steady.ned_mps={s['ned_mps']!r} must be 3 finite numbers (m/s)")
             kw["steady_ned_mps"] = tuple(float(x) for x in v)
@@ -230,12 +238,12 @@ def parse_wind(config: "WindConfig | dict | None") -> WindConfig | None:
         if model not in TURBULENCE_MODELS:
             raise WindError(f"wind.turbulence.model={model!r} is unknown; expected one of {TURBULENCE_MODELS}")
         intensity = t.get("intensity", None if ("w20_mps" in t or "sigma_mps" in t) else "moderate")
-        if intensity is not None and intensity not in W20_KT:
+        if intensity is not None and (not isinstance(intensity, str) or intensity not in W20_KT):
             raise WindError(f"wind.turbulence.intensity={intensity!r} is unknown; expected one of {tuple(W20_KT)}")
         w20 = None if t.get("w20_mps") is None else _num("wind.turbulence.w20_mps", t["w20_mps"], nonneg=True)
         sig = None if t.get("sigma_mps") is None else _num("wind.turbulence.sigma_mps", t["sigma_mps"], nonneg=True)
         exc = t.get("exceedance")
-        if exc is not None and exc not in EXCEEDANCE_SIGMA_FTPS:
+        if exc is not None and (isinstance(exc, (list, dict)) or exc not in EXCEEDANCE_SIGMA_FTPS):
             raise WindError(f"wind.turbulence.exceedance={exc!r}; expected one of {tuple(EXCEEDANCE_SIGMA_FTPS)}")
         kw["turbulence"] = Turbulence(model, intensity, w20, exc, sig)
     if c.get("random_gusts") is not None:
@@ -253,9 +261,15 @@ def parse_wind(config: "WindConfig | dict | None") -> WindConfig | None:
         if shape not in GUST_SHAPES:
             raise WindError(f"wind.random_gusts.shape={shape!r} is unknown; expected one of {GUST_SHAPES}")
         kw["random_gusts"] = RandomGusts(
-            (int(cnt[0]), int(cnt[1])), _range("wind.random_gusts.amplitude_mps", r.get("amplitude_mps", d.amplitude_mps)),
+            (int(cnt[0]), int(cnt[1])),
+            _range("wind.random_gusts.amplitude_mps", r.get("amplitude_mps", d.amplitude_mps)),
             _range("wind.random_gusts.length_m", r.get("length_m", d.length_m), positive=True),
             _range("wind.random_gusts.start_s", r.get("start_s", d.start_s)), dirs, shape)
+        if kw["random_gusts"].start_s[0] < 0:
+            raise WindError(f"wind.random_gusts.start_s={r.get('start_s')!r} must be >= 0")
+    n_max = len(kw["gusts"]) + (kw["random_gusts"].count[1] if "random_gusts" in kw else 0)
+    if n_max > MAX_GUSTS:
+        raise WindError(f"wind: up to {n_max} gusts in one episode (gusts + random_gusts.count), at most {MAX_GUSTS}")
     if "penetration" in c:
         if not isinstance(c["penetration"], bool):
             raise WindError(f"wind.penetration={c['penetration']!r} must be a bool")
@@ -439,7 +453,7 @@ def gust_value(code: float, tau: float, dur: float) -> float:
 def _wind_rows(t, v_ref, heading, gusts, tx, c, part_x, part_z, steady, shear_kind, shear_a, shear_z0,
                shear_href, penetration, height, has_turb, out):
     n = t.shape[0]
-    bases = (0, 6, 9, 12)
+    bases = (cv.WIND_N, cv.WIND_HUB, cv.WIND_TAIL, cv.WIND_EMP)
     for i in range(n):
         un = 0.0
         ue = 0.0
@@ -483,9 +497,9 @@ def _wind_rows(t, v_ref, heading, gusts, tx, c, part_x, part_z, steady, shear_ki
             out[i, base] = wn
             out[i, base + 1] = we
             out[i, base + 2] = wd
-        out[i, 3] = p
-        out[i, 4] = q
-        out[i, 5] = r
+        out[i, cv.WIND_P] = p
+        out[i, cv.WIND_Q] = q
+        out[i, cv.WIND_R] = r
 
 
 @njit(cache=True, error_model="numpy")
@@ -505,7 +519,6 @@ def _advance_rows(tx, ad, lq, noise, noise_i):
 
 
 # ----------------------------------------------------------------------------- runtime field
-MAX_GUSTS = 8
 NOISE_BLOCK = 256
 
 

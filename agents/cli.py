@@ -1,0 +1,64 @@
+"""The ``heligym`` command: heligym's own subcommands plus ``fly`` (agents need this package).
+
+``heligym fly AGENT [ENV_ID] [--seconds T] [--seed S] [--speed-kt V] [--gust-mps A]
+[--gust-direction DIR] [--gust-length-m L | --gust-duration-s D] [--gust-start-s S]
+[--turbulence light|moderate|severe] [--plot FILE.png]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from heligym import cli as core
+
+from . import AGENTS
+from .fly import fly, gust_wind
+
+
+def cmd_fly(args: argparse.Namespace) -> int:
+    """Fly one episode and print its summary (and write a plot)."""
+    kw = {}
+    if args.speed_kt is not None:
+        kw["speed_kt"] = args.speed_kt
+    wind = gust_wind(args.gust_mps, args.gust_direction, args.gust_length_m, args.gust_duration_s,
+                     args.gust_start_s, args.turbulence)
+    if wind is not None:
+        kw["wind"] = wind
+    ep = fly(args.agent, args.env, seconds=args.seconds, seed=args.seed, **kw)
+    s = ep.summary()
+    width = max(len(k) for k in s)
+    for k, v in s.items():
+        print(f"{k:>{width}}  {v:.3f}" if isinstance(v, float) else f"{k:>{width}}  {v}")
+    if args.plot:
+        print(f"wrote {ep.plot(args.plot)}")
+    return 0
+
+
+def add_agent_commands(sub) -> None:
+    """Add ``fly`` to heligym's subparsers."""
+    f = sub.add_parser("fly", help="fly one episode of a baseline agent (summary and plot)")
+    f.add_argument("agent", choices=sorted(AGENTS), help="baseline agent")
+    f.add_argument("env", nargs="?", default="heligym/Hover-v0", help="environment id (default heligym/Hover-v0)")
+    f.add_argument("--seconds", type=float, default=30.0, metavar="T", help="episode length, s")
+    f.add_argument("--seed", type=int, default=0, metavar="S", help="reset seed")
+    f.add_argument("--speed-kt", type=float, default=None, metavar="V", help="airspeed (ForwardFlight/GustRejection)")
+    f.add_argument("--gust-mps", type=float, default=0.0, metavar="A", help="1-cosine gust amplitude, m/s")
+    f.add_argument("--gust-direction", default="up", metavar="DIR", help="gust direction (up, east, ...)")
+    g = f.add_mutually_exclusive_group()
+    g.add_argument("--gust-length-m", type=float, default=40.0, metavar="L", help="gust length, m (default 40)")
+    g.add_argument("--gust-duration-s", type=float, default=None, metavar="D", help="gust duration, s")
+    f.add_argument("--gust-start-s", type=float, default=5.0, metavar="S", help="gust start time, s")
+    f.add_argument("--turbulence", choices=("light", "moderate", "severe"), default=None, help="add Dryden turbulence")
+    f.add_argument("--plot", metavar="FILE.png", help="write a PNG of the time histories")
+    f.set_defaults(func=cmd_fly)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``heligym`` console script."""
+    return core.main(argv, extra=add_agent_commands)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

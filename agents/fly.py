@@ -1,0 +1,124 @@
+"""Fly one episode of an agent on a heligym env: summary numbers and a time-history plot."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import heligym  # noqa: F401  (registers the environments)
+
+from . import make_agent
+
+KT = 1852.0 / 3600.0
+
+
+@dataclass
+class Episode:
+    """Time histories of one episode (SI units, rad) and its summary."""
+
+    agent: str
+    env_id: str
+    t: np.ndarray
+    pos_err: np.ndarray      # (T, 3) position minus target, NED, m
+    attitude: np.ndarray     # (T, 3) phi, theta, psi, rad
+    airspeed: np.ndarray     # (T,) m/s
+    actions: np.ndarray      # (T, 4) sticks
+    wind: np.ndarray         # (T, 3) hub wind NED, m/s
+    rewards: np.ndarray      # (T,)
+    termination: str
+    target_speed: float
+    trim_attitude: np.ndarray = field(default_factory=lambda: np.zeros(2))
+
+    def summary(self) -> dict[str, float | str]:
+        horiz = self.env_id != "heligym/ForwardFlight-v0" and self.target_speed == 0.0
+        err = self.pos_err if horiz else self.pos_err[:, 1:]
+        dist = np.linalg.norm(err, axis=1)
+        datt = self.attitude[:, :2] - self.trim_attitude
+        return {
+            "agent": self.agent, "env": self.env_id, "seconds": float(self.t[-1]) if self.t.size else 0.0,
+            "termination": self.termination or "none (time limit)",
+            "mean_reward": float(self.rewards.mean()),
+            "max_position_error_m": float(dist.max()), "rms_position_error_m": float(np.sqrt((dist**2).mean())),
+            "max_altitude_error_m": float(np.abs(self.pos_err[:, 2]).max()),
+            "max_airspeed_error_kt": float(np.abs(self.airspeed - self.target_speed).max() / KT),
+            "max_attitude_change_deg": float(np.degrees(np.abs(datt).max())),
+            "max_wind_mps": float(np.linalg.norm(self.wind, axis=1).max()),
+        }
+
+    def plot(self, path: "str | Path") -> Path:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(11, 8), layout="constrained")
+        FigureCanvasAgg(fig)
+        ax = fig.subplots(2, 2, sharex=True)
+        for k, lab in enumerate(("north", "east", "down")):
+            ax[0, 0].plot(self.t, self.pos_err[:, k], label=lab)
+        ax[0, 0].set_ylabel("position - target [m]")
+        for k, lab in enumerate(("roll", "pitch")):
+            ax[0, 1].plot(self.t, np.degrees(self.attitude[:, k]), label=lab)
+        ax[0, 1].plot(self.t, np.degrees(np.unwrap(self.attitude[:, 2])), label="heading")
+        ax[0, 1].set_ylabel("attitude [deg]")
+        for k, lab in enumerate(("collective", "longitudinal", "lateral", "pedal")):
+            ax[1, 0].plot(self.t, self.actions[:, k], label=lab)
+        ax[1, 0].set_ylabel("stick [-1, 1]")
+        for k, lab in enumerate(("north", "east", "down")):
+            ax[1, 1].plot(self.t, self.wind[:, k], label=lab)
+        ax[1, 1].set_ylabel("wind at rotor hub [m/s]")
+        for a in ax.ravel():
+            a.grid(alpha=0.3)
+            a.legend(fontsize=8, loc="best")
+        for a in ax[1]:
+            a.set_xlabel("time [s]")
+        s = self.summary()
+        fig.suptitle(f"{self.agent} on {self.env_id}: max position error {s['max_position_error_m']:.2f} m, "
+                     f"end: {s['termination']}")
+        out = Path(path)
+        fig.savefig(out, dpi=110)
+        return out
+
+
+def fly(agent: str, env_id: str = "heligym/Hover-v0", seconds: float = 30.0, seed: int = 0,
+        render: str | None = None, **env_kwargs) -> Episode:
+    """One seeded episode of ``agent`` (a ``make_agent`` name) on ``env_id``."""
+    env = gym.make(env_id, max_episode_seconds=seconds, render_mode=render, **env_kwargs)
+    pilot = make_agent(agent, env)
+    obs, info = env.reset(seed=seed)
+    pilot.reset()
+    trim = info["trim"]
+    rows: list = []
+    reason = ""
+    done = False
+    while not done:
+        a = pilot.act(obs, info)
+        obs, r, term, trunc, info = env.step(a)
+        s, tg, w = info["state"], info["target"], info["wind"]
+        rows.append((info["time_s"], s["x"] - tg["x"], s["y"] - tg["y"], s["z"] - tg["z"], s["phi"], s["theta"],
+                     s["psi"], s["airspeed"], *np.asarray(a, dtype=float), w["n"], w["e"], w["d"], r))
+        done = term or trunc
+        reason = info["termination_reason"] if term else ""
+    env.close()
+    d = np.array(rows)
+    return Episode(agent, env_id, d[:, 0], d[:, 1:4], d[:, 4:7], d[:, 7], d[:, 8:12], d[:, 12:15], d[:, 15],
+                   reason, float(info["target"]["speed_mps"]), np.array([trim.roll, trim.pitch]))
+
+
+def gust_wind(amplitude_mps: float, direction: str, length_m: float | None, duration_s: float | None,
+              start_s: float, turbulence: str | None) -> dict | None:
+    """A wind config with one 1-cosine gust (and optional Dryden turbulence)."""
+    wind: dict = {}
+    if amplitude_mps:
+        g = {"shape": "1-cosine", "amplitude_mps": amplitude_mps, "direction": direction, "start_s": start_s}
+        g["duration_s" if duration_s is not None else "length_m"] = duration_s if duration_s is not None else length_m
+        wind["gusts"] = [g]
+    if turbulence:
+        wind["turbulence"] = {"model": "dryden", "intensity": turbulence}
+    return wind or None
+
+
+def _fmt(v) -> str:
+    return f"{v:.3f}" if isinstance(v, float) and math.isfinite(v) else str(v)

@@ -1,0 +1,99 @@
+"""Baseline agents: LQR design properties and the required hold performance."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import heligym  # noqa: F401
+from agents import make_agent
+
+KT = 1852.0 / 3600.0
+
+
+@pytest.fixture(scope="module")
+def hover_env():
+    return gym.make("heligym/Hover-v0", max_episode_seconds=60.0,
+                    reset_noise={"position_m": 0.5, "velocity_mps": 0.3, "attitude_deg": 1.0, "rates_dps": 1.0})
+
+
+def test_lqr_closed_loop_stable_at_every_scheduled_point():
+    for env_id, kw in (("heligym/Hover-v0", {}), ("heligym/ForwardFlight-v0", {"speed_kt": 80.0})):
+        agent = make_agent("lqr", gym.make(env_id, **kw))
+        for z in agent.closed_loop_eigenvalues():
+            assert np.max(np.abs(z)) < 1.0
+
+
+def test_lqr_cost_equals_riccati_prediction():
+    # discrete LQR: sum_k x_k'Q x_k + u_k'R u_k along the closed loop equals x0' P x0
+    agent = make_agent("lqr", gym.make("heligym/ForwardFlight-v0", speed_kt=80.0))
+    g = agent.points[2]
+    rng = np.random.default_rng(0)
+    x0 = rng.normal(0, 0.1, g.ad.shape[0])
+    x, cost = x0.copy(), 0.0
+    acl = g.ad - g.bd @ g.k
+    for _ in range(200000):
+        u = -g.k @ x
+        cost += x @ g.q @ x + u @ g.r @ u
+        x = acl @ x
+        if x @ x < 1e-30:
+            break
+    assert cost == pytest.approx(x0 @ g.p @ x0, rel=1e-8)
+
+
+def test_lqr_holds_hover_within_1m_for_60s(hover_env):
+    agent = make_agent("lqr", hover_env)
+    for seed in range(2):
+        obs, info = hover_env.reset(seed=seed)
+        agent.reset()
+        worst = 0.0
+        for _ in range(3000):
+            obs, _, term, trunc, info = hover_env.step(agent.act(obs, info))
+            s, t = info["state"], info["target"]
+            worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
+            assert not term
+        assert trunc and worst < 1.0
+
+
+def test_lqr_holds_80kt_airspeed_and_altitude():
+    env = gym.make("heligym/ForwardFlight-v0", speed_kt=80.0, max_episode_seconds=30.0,
+                   reset_noise={"velocity_mps": 1.0, "attitude_deg": 2.0, "rates_dps": 2.0})
+    agent = make_agent("lqr", env)
+    obs, info = env.reset(seed=0)
+    agent.reset()
+    dv = dz = 0.0
+    for _ in range(1500):
+        obs, _, term, trunc, info = env.step(agent.act(obs, info))
+        s, t = info["state"], info["target"]
+        dv, dz = max(dv, abs(s["airspeed"] - t["speed_mps"]) / KT), max(dz, abs(s["z"] - t["z"]))
+        assert not term
+    assert dv < 2.0 and dz < 3.0
+
+
+def test_agents_act_on_the_vector_env():
+    venv = gym.make_vec("heligym/GustRejection-v0", num_envs=3, vectorization_mode="vector_entry_point")
+    obs, info = venv.reset(seed=0)
+    for name in ("lqr", "trim", "random"):
+        agent = make_agent(name, venv)
+        agent.reset()
+        a = agent.act(obs, info)
+        assert a.shape == (3, 4) and a.dtype == np.float32
+        obs2, *_ = venv.step(a)
+        assert np.all(np.isfinite(obs2))
+
+
+def test_unknown_agent():
+    with pytest.raises(ValueError, match="agent='pilot'"):
+        make_agent("pilot", gym.make("heligym/Hover-v0"))
+
+
+def test_fly_command_prints_summary_and_writes_plot(tmp_path, capsys):
+    from agents.cli import main
+
+    png = tmp_path / "fly.png"
+    assert main(["fly", "lqr", "heligym/Hover-v0", "--gust-mps", "2", "--gust-direction", "east",
+                 "--seconds", "8", "--gust-start-s", "1", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "max_position_error_m" in out and png.stat().st_size > 10000
+    assert main(["fly", "pilot"]) == 2

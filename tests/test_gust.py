@@ -1,0 +1,177 @@
+"""Gust-response tool (``heligym.gust``, ``heligym gust``, ``scripts/gust_response.py``).
+
+Physics checks: the small-gust nonlinear response matches the linearized model, the signs of
+the response to an up gust, the penetration delay, a zero gust leaves the trim untouched, and
+the Monte-Carlo statistics are finite, ordered and reproducible.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from heligym import conventions as cv
+from heligym import params as ip
+from heligym.cli import main
+from heligym.gust import gust_response, monte_carlo
+
+ROOT = Path(__file__).resolve().parents[1]
+GUST_40M = {"shape": "1-cosine", "direction": "up", "length_m": 40.0, "start_s": 0.5}
+
+
+def _gust(amplitude: float, **kw) -> dict:
+    return {**GUST_40M, "amplitude_mps": amplitude, **kw}
+
+
+def test_worked_example_cli_csv_png(tmp_path, capsys):
+    """The worked example (Bo105, 80 kt, 3 m/s up 1-cosine over 40 m): table, CSV and PNG."""
+    cs, png, js = tmp_path / "gust.csv", tmp_path / "gust.png", tmp_path / "gust.json"
+    argv = ["gust", "bo105", "--speed-kt", "80", "--shape", "1-cosine", "--amplitude-mps", "3", "--direction", "up",
+            "--length-m", "40", "--start-s", "0.5", "--seconds", "3", "--csv", str(cs), "--plot", str(png),
+            "--json", str(js)]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "peak_delta" in out and "thrust" in out and "lin_peak_delta" in out
+    with open(cs, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 301  # 3 s at 0.01 s, both ends
+    for col in ("t_s", "u_mps", "w_mps", "q_radps", "phi_rad", "theta_rad", "thrust_N", "beta1c_rad",
+                "beta1s_rad", "wind_hub_n_mps", "wind_hub_d_mps", "wind_tail_d_mps", "theta0_rad", "lin_u_mps",
+                "lin_w_mps", "lin_q_radps", "lin_r_radps"):
+        assert col in rows[0], col
+    assert all(math.isfinite(float(v)) for r in rows for v in r.values())
+    assert float(rows[-1]["t_s"]) == pytest.approx(3.0)
+    assert min(float(r["wind_hub_d_mps"]) for r in rows) == pytest.approx(-3.0)
+    data = png.read_bytes()
+    assert len(data) > 10_000 and data[:8] == b"\x89PNG\r\n\x1a\n"
+    summary = {r["quantity"]: r for r in json.loads(js.read_text())["summary"]}
+    assert summary["thrust"]["peak_delta"] > 0 and summary["w"]["peak_delta"] < 0
+
+
+def test_script_forwards_to_cli(capsys):
+    """``scripts/gust_response.py`` runs the same code as ``heligym gust``."""
+    spec = importlib.util.spec_from_file_location("gust_response_script", ROOT / "scripts" / "gust_response.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["bo105", "--amplitude-mps", "0.5", "--seconds", "0.5"]) == 0
+    script_out = capsys.readouterr().out
+    assert main(["gust", "bo105", "--amplitude-mps", "0.5", "--seconds", "0.5"]) == 0
+    assert capsys.readouterr().out == script_out
+
+
+@pytest.mark.parametrize("penetration, tol", [(False, 0.02), (True, 0.10)])
+def test_small_gust_matches_linear_model(penetration, tol):
+    """0.2 m/s up, 1-cosine over 40 m at 80 kt: over the first second of the response the
+    nonlinear w and q agree with the linearized model within ``tol`` of their peak (2 % with
+    the gust uniform as the linear model assumes, measured ~0.3 / 0.6 %; 10 % with penetration,
+    whose tail delay the linear model lacks, measured ~3 / 5 %)."""
+    r = gust_response("bo105", speed_kt=80.0, gust=_gust(0.2), duration_s=1.5, dt=0.01, penetration=penetration)
+    assert r.status == cv.STATUS_OK and r.t[-1] == pytest.approx(1.5)
+    for name, idx in (("w", cv.W), ("q", cv.Q)):
+        nl = r.x[:, idx] - r.trim.state[idx]
+        lin = r.lin_dx[:, ("u", "w", "q", "theta", "v", "p", "phi", "r").index(name)]
+        peak = np.abs(nl).max()
+        assert peak > (0.1 if name == "w" else 0.005)  # a real response, not noise
+        assert np.abs(nl - lin).max() <= tol * peak, name
+
+
+def test_up_gust_signs_and_penetration():
+    """An up gust raises the rotor's angle of attack: thrust rises as the gust reaches the hub
+    and the aircraft accelerates upward (body z down: w falls below the trim, w_dot < 0). The
+    front reaches the tail rotor (x - x_hub)/V later than the hub."""
+    r = gust_response("bo105", speed_kt=80.0, gust=_gust(1.0), duration_s=1.5, dt=0.01)
+    tr = r.trim
+    hub_d = r.wind[:, cv.WIND_HUB + 2]
+    assert hub_d.min() == pytest.approx(-1.0) and hub_d.max() == 0.0  # up = negative down
+    k0 = int(np.flatnonzero(hub_d < 0)[0])  # first sample with gust at the hub
+    assert r.t[k0] == pytest.approx(0.5, abs=0.011)
+    thrust = r.aux[:, cv.A_THRUST]
+    assert np.all(thrust[:k0] == pytest.approx(tr.outputs["thrust"], rel=1e-12))
+    assert thrust[k0] > tr.outputs["thrust"]
+    assert np.all(np.diff(thrust[k0:k0 + 30]) > 0)  # rising through the first 0.3 s of the gust
+    dw = r.x[:, cv.W] - tr.state[cv.W]
+    assert np.all(dw[k0 + 2:k0 + 60] < 0) and np.all(np.diff(dw[k0 + 1:k0 + 60]) < 0)
+    assert r.aux[k0 + 10, cv.A_BETA1C] < tr.outputs["beta1c"]  # more flapping back (forward positive)
+    # penetration: the tail rotor sees the front later by its distance behind the hub / V
+    tail_d = r.wind[:, cv.WIND_TAIL + 2]
+    lag = (tr.params[ip.MR_X] - tr.params[ip.TR_X]) / (80.0 * cv.KT_TO_MPS)
+    k1 = int(np.flatnonzero(tail_d < 0)[0])
+    assert r.t[k1] - r.t[k0] == pytest.approx(lag, abs=0.011)
+
+
+def test_zero_gust_keeps_the_trim():
+    """A zero-amplitude gust flies exactly the trim: body state constant to 1e-9, the track
+    a straight line at the trim's velocity, the linear prediction zero."""
+    r = gust_response("bo105", speed_kt=80.0, gust=_gust(0.0), duration_s=3.0, dt=0.01)
+    tr = r.trim
+    assert np.abs(r.x[:, :cv.XN] - tr.state[:cv.XN]).max() < 1e-9
+    v_ned = cv.dcm(*tr.state[cv.PHI:cv.PSI + 1]).T @ tr.state[cv.U:cv.W + 1]
+    path = tr.state[cv.XN:] + r.t[:, None] * v_ned
+    assert np.abs(r.x[:, cv.XN:] - path).max() < 1e-9
+    assert np.abs(r.aux[:, cv.A_THRUST] - tr.outputs["thrust"]).max() < 1e-6
+    assert not np.any(r.lin_dx) and not np.any(r.wind)
+
+
+def test_monte_carlo_finite_and_reproducible():
+    """4 seeds over 2 s of moderate Dryden turbulence: finite, ordered percentiles; the same
+    numbers twice; another seed gives other numbers; the progress bar reaches 100 %."""
+    stream = io.StringIO()
+    a = monte_carlo("bo105", speed_kt=80.0, intensity="moderate", model="dryden", seeds=4, duration_s=2.0,
+                    stream=stream)
+    b = monte_carlo("bo105", speed_kt=80.0, intensity="moderate", model="dryden", seeds=4, duration_s=2.0,
+                    progress=False)
+    assert "100%" in stream.getvalue()
+    assert json.dumps(a, allow_nan=False) == json.dumps(b, allow_nan=False)
+    assert a["n_envs"] == 4 and a["n_terminated"] == 0 and a["per_env"]["steps_recorded"] == [100] * 4
+    for q in a["quantities"]:
+        for kind in ("rms", "peak"):
+            s = a["stats"][q][kind]
+            assert all(math.isfinite(v) for v in s.values())
+            assert 0.0 <= s["p5"] <= s["p50"] <= s["p95"]
+        assert all(p >= r for p, r in zip(a["per_env"]["peak"][q], a["per_env"]["rms"][q]))
+    assert a["stats"]["w"]["rms"]["p50"] > 0.1  # the turbulence does move the aircraft
+    c = monte_carlo("bo105", speed_kt=80.0, seeds=4, duration_s=2.0, seed=100, progress=False)
+    assert c["stats"]["w"]["rms"] != a["stats"]["w"]["rms"]
+
+
+def test_monte_carlo_counts_terminated_envs():
+    """A sub-env that terminates stops contributing at its terminating step (a tight attitude
+    limit forces terminations)."""
+    r = monte_carlo("bo105", speed_kt=80.0, intensity="severe", seeds=4, duration_s=2.0, progress=False,
+                    env_kwargs={"max_attitude_deg": 2.0})
+    pe = r["per_env"]
+    done = [t is not None for t in pe["terminated_at_s"]]
+    assert r["n_terminated"] == sum(done) >= 1
+    for t_end, n, reason in zip(pe["terminated_at_s"], pe["steps_recorded"], pe["termination_reason"]):
+        if t_end is None:
+            assert n == 100 and reason == ""
+        else:
+            assert n == round(t_end / r["dt_s"]) < 100 and reason == "attitude_limit"
+
+
+def test_cli_monte_carlo_and_errors(tmp_path, capsys):
+    """--monte-carlo prints the percentile table and writes JSON; bad input returns 2."""
+    js = tmp_path / "mc.json"
+    assert main(["gust", "bo105", "--monte-carlo", "2", "--seconds", "1", "--json", str(js)]) == 0
+    out = capsys.readouterr().out
+    assert "rms_p95" in out and "peak_p50" in out and "position" in out
+    d = json.loads(js.read_text())
+    assert d["n_envs"] == 2 and set(d["stats"]["u"]) == {"rms", "peak"}
+    for argv, needle in (
+        (["gust", "bo105", "--monte-carlo", "2", "--plot", "x.png"], "--plot"),
+        (["gust", "bo105", "--intensity", "severe"], "--intensity"),
+        (["gust", "bo105", "--direction", "sideways"], "sideways"),
+        (["gust", "bo105", "--length-m", "40", "--duration-s", "1"], "--duration-s"),
+        (["gust", "no_such_heli"], "no_such_heli"),
+        (["gust", "bo105", "--seconds", "0"], "--seconds"),
+    ):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert err.startswith("heligym: error:") and needle in err and "Traceback" not in err
