@@ -175,3 +175,16 @@ def test_cli_monte_carlo_and_errors(tmp_path, capsys):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert err.startswith("heligym: error:") and needle in err and "Traceback" not in err
+
+
+def test_small_vertical_gust_at_hover_matches_linear_model():
+    """Hover: 0.2 m/s up, 1-cosine over 1 s, uniform (as the linear model assumes): over the
+    first second w agrees with heligym.linearize's B_wind response within 3 % of its peak."""
+    gust = dict(shape="1-cosine", amplitude_mps=0.2, direction="up", duration_s=1.0, start_s=0.0)
+    r = gust_response("bo105", speed_kt=0.0, gust=gust, duration_s=1.0, dt=0.01, penetration=False)
+    assert r.status == cv.STATUS_OK
+    nl = r.x[:, cv.W] - r.trim.state[cv.W]
+    lin = r.lin_dx[:, 1]
+    peak = np.abs(nl).max()
+    assert peak > 0.01
+    assert np.abs(nl - lin).max() <= 0.03 * peak
