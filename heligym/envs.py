@@ -262,7 +262,104 @@ def state_info(x: np.ndarray, aux: np.ndarray) -> dict[str, float]:
     return d
 
 
-class HeliEnv(gym.Env):
+class SimCore:
+    """The simulation of N rows that both environments run: arrays, resets, one agent step.
+
+    ``parallel`` picks the parallel compilation of the task kernels (vector env) or the serial
+    one (single env); both come from one source (``heligym.tasks``) and give identical numbers.
+    """
+
+    def __init__(self, cfg: EnvConfig, n: int, parallel: bool) -> None:
+        self.cfg = cfg
+        self.n = n
+        self._step_kernel = tk.env_step_parallel if parallel else tk.env_step
+        self._observe_kernel = tk.env_observe
+        self.cache = TrimCache()
+        self.x = np.zeros((n, cv.N_STATE))
+        self.x_next = np.zeros((n, cv.N_STATE))
+        self.aux = np.zeros((n, cv.N_AUX))
+        self.prm = np.zeros((n, pack_params(cfg.aircraft).size))
+        self.wind = np.zeros((n, cv.N_WIND))
+        self.task = np.zeros((n, tk.N_TASK))
+        self.obs = np.zeros((n, tk.N_OBS))
+        self.terms = np.zeros((n, tk.N_TERMS))
+        self.reward = np.zeros(n)
+        self.code = np.zeros(n, np.int64)
+        self.action = np.zeros((n, 4))
+        self.steps = np.zeros(n, np.int64)
+        self.trim_actions = np.zeros((n, 4), np.float32)
+        self.trims: list[TrimResult | None] = [None] * n
+        self.field = make_wind_field(cfg, n)
+
+    def reset_row(self, i: int, rng: np.random.Generator, options: dict | None) -> None:
+        """Reset row ``i`` to its trimmed initial condition (draws from ``rng`` in a fixed order)."""
+        speed, randomize = check_reset_options(self.cfg, options)
+        x, prm, task, t, trim_action = initial_condition(self.cfg, self.cache, rng, speed, randomize)
+        self.x[i], self.prm[i], self.task[i] = x, prm, task
+        self.action[i] = trim_action
+        self.trim_actions[i] = trim_action
+        self.trims[i] = t
+        self.steps[i] = 0
+        sl = slice(i, i + 1)  # basic slices: the kernels write into the arrays themselves
+        if self.field is not None:
+            self.field.reset_row(i, rng, speed * cv.KT_TO_MPS, self.cfg.height_m, task[tk.T_PSI])
+            w = np.zeros((self.n, cv.N_WIND))
+            self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, w)
+            self.wind[sl] = w[sl]
+        # outputs (rotor state, height) at the reset state: one derivative evaluation
+        derivative(self.x[i], t.control_vector, self.wind[i], self.prm[i], np.empty(cv.N_STATE), self.aux[i])
+        self._observe_kernel(self.x[sl], self.aux[sl], self.task[sl], self.action[sl], self.obs[sl],
+                             self.terms[sl], self.reward[sl])
+
+    def step(self, actions: np.ndarray) -> None:
+        """One agent step of every row with clipped sticks ``actions`` (N, 4)."""
+        self.action[:] = actions
+        cfg = self.cfg
+        if self.field is not None:  # wind at the start of the step, held over it
+            self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, self.wind)
+        self._step_kernel(self.x, self.action, self.wind, self.prm, self.task, cfg.dt, cfg.n_sub,
+                          self.x_next, self.aux, self.obs, self.reward, self.terms, self.code)
+        self.x, self.x_next = self.x_next, self.x
+        self.steps += 1
+        if self.field is not None:
+            self.field.advance()
+
+
+class CoreViews:
+    """Read access to the core's arrays under the names tools and tests use."""
+
+    _core: SimCore
+
+    @property
+    def _x(self) -> np.ndarray:
+        return self._core.x
+
+    @property
+    def _aux(self) -> np.ndarray:
+        return self._core.aux
+
+    @property
+    def _prm(self) -> np.ndarray:
+        return self._core.prm
+
+    @property
+    def _wind(self) -> np.ndarray:
+        return self._core.wind
+
+    @property
+    def _task(self) -> np.ndarray:
+        return self._core.task
+
+    @property
+    def _action(self) -> np.ndarray:
+        return self._core.action
+
+    @property
+    def _field(self) -> WindField | None:
+        return self._core.field
+
+
+class HeliEnv(CoreViews, gym.Env):
     """Base environment; use ``HoverEnv`` or ``ForwardFlightEnv`` (or ``gymnasium.make``)."""
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
@@ -277,74 +374,44 @@ class HeliEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         self.observation_space = gym.spaces.Box(-tk.OBS_LIMIT, tk.OBS_LIMIT, (tk.N_OBS,), np.float32)
         self.obs_names = tk.OBS_NAMES
-        self._cache = TrimCache()
-        self._x = np.zeros((1, cv.N_STATE))
-        self._x_next = np.zeros((1, cv.N_STATE))
-        self._aux = np.zeros((1, cv.N_AUX))
-        self._prm = np.zeros((1, pack_params(self.config.aircraft).size))
-        self._wind = np.zeros((1, cv.N_WIND))
-        self._task = np.zeros((1, tk.N_TASK))
-        self._obs = np.zeros((1, tk.N_OBS))
-        self._terms = np.zeros((1, tk.N_TERMS))
-        self._reward = np.zeros(1)
-        self._code = np.zeros(1, np.int64)
-        self._action = np.zeros((1, 4))
-        self._steps = 0
-        self._trim: TrimResult | None = None
+        self._core = SimCore(self.config, 1, parallel=False)
         self._trail: deque = deque(maxlen=250)
         self._renderer = None
-        self._field = make_wind_field(self.config, 1)
 
     # -- gymnasium API -------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        speed, randomize = check_reset_options(self.config, options)
-        x, prm, task, t, trim_action = initial_condition(self.config, self._cache, self.np_random, speed, randomize)
-        self._x[0], self._prm[0], self._task[0] = x, prm, task
-        self._trim = t
-        self._action[0] = trim_action
-        self._steps = 0
-        if self._field is not None:
-            self._field.reset_row(0, self.np_random, speed * cv.KT_TO_MPS, self.config.height_m, task[tk.T_PSI])
-            self._field.wind(-self._x[:, cv.ZD] - GROUND_ALTITUDE_M, self._wind)
-        # outputs (rotor state, height) at the reset state: one derivative evaluation
-        derivative(self._x[0], t.control_vector, self._wind[0], self._prm[0], np.empty(cv.N_STATE), self._aux[0])
-        tk.env_observe(self._x, self._aux, self._task, self._action, self._obs, self._terms, self._reward)
+        core = self._core
+        core.reset_row(0, self.np_random, options)
+        t, trim_action = core.trims[0], core.trim_actions[0]
         self._trail.clear()
         self._trail.append(self._x[0, cv.XN:cv.ZD + 1].copy())
         info = {"trim": t, "trim_action": trim_action.copy(), "state": state_info(self._x[0], self._aux[0]),
                 "wind": wind_info(self._wind[0]), "target": target_info(self._task[0]), "time_s": 0.0}
         if self.render_mode == "human":
             self.render()
-        return self._obs[0].astype(np.float32), info
+        return core.obs[0].astype(np.float32), info
 
     def step(self, action):
-        a = check_action(action, (4,))
-        self._action[0] = a
+        core = self._core
+        core.step(check_action(action, (4,))[None, :])
         cfg = self.config
-        if self._field is not None:  # wind at the start of the step, held over it
-            self._field.wind(-self._x[:, cv.ZD] - GROUND_ALTITUDE_M, self._wind)
-        tk.env_step(self._x, self._action, self._wind, self._prm, self._task, cfg.dt, cfg.n_sub,
-                    self._x_next, self._aux, self._obs, self._reward, self._terms, self._code)
-        self._x, self._x_next = self._x_next, self._x
-        self._steps += 1
-        if self._field is not None:
-            self._field.advance()
-        code = int(self._code[0])
+        steps = int(core.steps[0])
+        code = int(core.code[0])
         terminated = code != tk.NOT_DONE
-        truncated = (not terminated) and self._steps >= cfg.max_steps
+        truncated = (not terminated) and steps >= cfg.max_steps
         self._trail.append(self._x[0, cv.XN:cv.ZD + 1].copy())
         info = {
             "state": state_info(self._x[0], self._aux[0]),
-            "reward_terms": dict(zip(tk.TERM_NAMES, self._terms[0].tolist())),
+            "reward_terms": dict(zip(tk.TERM_NAMES, core.terms[0].tolist())),
             "termination_reason": tk.TERMINATION_REASONS[code],
             "wind": wind_info(self._wind[0]),
             "target": target_info(self._task[0]),
-            "time_s": self._steps / cfg.control_hz,
+            "time_s": steps / cfg.control_hz,
         }
         if self.render_mode == "human":
             self.render()
-        return self._obs[0].astype(np.float32), float(self._reward[0]), terminated, truncated, info
+        return core.obs[0].astype(np.float32), float(core.reward[0]), terminated, truncated, info
 
     def render(self):
         if self.render_mode is None:
@@ -365,7 +432,7 @@ class HeliEnv(gym.Env):
     @property
     def trim_result(self) -> TrimResult | None:
         """The trim of the current episode's reset."""
-        return self._trim
+        return self._core.trims[0]
 
     def _frame(self, frame_cls):
         x, aux, prm = self._x[0], self._aux[0], self._prm[0]
@@ -378,7 +445,7 @@ class HeliEnv(gym.Env):
             target_ned=self._task[0, tk.T_XN:tk.T_ZD + 1].copy(),
             trail_ned=np.array(self._trail), airspeed_kt=float(aux[cv.A_AIRSPEED] / cv.KT_TO_MPS),
             altitude_m=float(aux[cv.A_HEIGHT_AGL]), heading_deg=math.degrees(x[cv.PSI]) % 360.0,
-            controls=self._action[0].copy(), time_s=self._steps / self.config.control_hz,
+            controls=self._action[0].copy(), time_s=int(self._core.steps[0]) / self.config.control_hz,
             text=type(self).__name__,
         )
 
@@ -410,6 +477,16 @@ GUST_REJECTION_WIND = {
 }
 
 
+def gust_rejection_setup(speed_kt: float, height_m: float | None, wind: Any) -> tuple[float, dict]:
+    """Task kind and keywords of GustRejection-v0 (shared by the single and vector env)."""
+    speed = _finite("speed_kt", speed_kt, nonneg=True)
+    kind = tk.KIND_FORWARD if speed > 0 else tk.KIND_HOVER
+    if height_m is None:
+        height_m = 100.0 if speed > 0 else 20.0
+    wind = GUST_REJECTION_WIND if isinstance(wind, str) and wind == "default" else wind
+    return kind, {"speed_kt": speed, "height_m": height_m, "wind": wind}
+
+
 class GustRejectionEnv(HeliEnv):
     """Hold hover (``speed_kt=0``, default) or level flight at ``speed_kt`` in wind.
 
@@ -420,9 +497,5 @@ class GustRejectionEnv(HeliEnv):
 
     def __init__(self, render_mode: str | None = None, speed_kt: float = 0.0, height_m: float | None = None,
                  wind: Any = "default", **kwargs: Any) -> None:
-        speed = _finite("speed_kt", speed_kt, nonneg=True)
-        self.kind = tk.KIND_FORWARD if speed > 0 else tk.KIND_HOVER
-        if height_m is None:
-            height_m = 100.0 if speed > 0 else 20.0
-        super().__init__(render_mode=render_mode, speed_kt=speed, height_m=height_m,
-                         wind=GUST_REJECTION_WIND if isinstance(wind, str) and wind == "default" else wind, **kwargs)
+        self.kind, task_kw = gust_rejection_setup(speed_kt, height_m, wind)
+        super().__init__(render_mode=render_mode, **task_kw, **kwargs)

@@ -102,48 +102,54 @@ class LinearModel:
         raise KeyError(f"no mode {name!r}; modes are {[m['name'] for m in self.modes()]}")
 
 
+def _jacobians(trim_result: TrimResult, cols, rows, wind_cols: bool):
+    """Central differences of the state derivative (rows ``rows``) with respect to the states
+    ``cols``, the four controls, and (``wind_cols``) a uniform NED wind."""
+    x0 = trim_result.state
+    u0 = trim_result.control_vector
+    wind, prm = trim_result.wind, trim_result.params
+    dxp = np.empty(cv.N_STATE)
+    dxm = np.empty(cv.N_STATE)
+    aux = np.empty(cv.N_AUX)
+    rows = list(rows)
+
+    def diff(plus, minus, h):
+        derivative(*plus, prm, dxp, aux)
+        derivative(*minus, prm, dxm, aux)
+        return (dxp[rows] - dxm[rows]) / (2 * h)
+
+    a = np.empty((len(rows), len(cols)))
+    for j, sj in enumerate(cols):
+        h = _STEP.get(sj, 1e-3)
+        xp, xm = x0.copy(), x0.copy()
+        xp[sj] += h
+        xm[sj] -= h
+        a[:, j] = diff((xp, u0, wind), (xm, u0, wind), h)
+    b = np.empty((len(rows), 4))
+    for j in range(4):
+        up, um = u0.copy(), u0.copy()
+        up[j] += _STEP_U
+        um[j] -= _STEP_U
+        b[:, j] = diff((x0, up, wind), (x0, um, wind), _STEP_U)
+    bw = None
+    if wind_cols:
+        bw = np.empty((len(rows), 3))
+        h = _STEP[cv.U]
+        for j in range(3):
+            wp, wm = wind.copy(), wind.copy()
+            for base in (cv.WIND_N, cv.WIND_HUB, cv.WIND_TAIL, cv.WIND_EMP):
+                wp[base + j] += h
+                wm[base + j] -= h
+            bw[:, j] = diff((x0, u0, wp), (x0, u0, wm), h)
+    return a, b, bw
+
+
 def linearize(aircraft: "Aircraft | str", trim_result: TrimResult) -> LinearModel:
     """Central-difference Jacobians of the 8 rigid-body states about a trim (quasi-steady rotor)."""
     ac = load_aircraft(aircraft)
     if ac.name != trim_result.aircraft:
         raise ValueError(f"aircraft={ac.name!r} does not match the trim's aircraft {trim_result.aircraft!r}")
-    x0 = trim_result.state
-    u0 = trim_result.control_vector
-    wind = trim_result.wind
-    prm = trim_result.params
-    dxp = np.empty(cv.N_STATE)
-    dxm = np.empty(cv.N_STATE)
-    aux = np.empty(cv.N_AUX)
-    idx = list(LIN_STATE_INDEX)
-    a = np.empty((8, 8))
-    b = np.empty((8, 4))
-    for j, sj in enumerate(LIN_STATE_INDEX):
-        h = _STEP[sj]
-        xp = x0.copy()
-        xm = x0.copy()
-        xp[sj] += h
-        xm[sj] -= h
-        derivative(xp, u0, wind, prm, dxp, aux)
-        derivative(xm, u0, wind, prm, dxm, aux)
-        a[:, j] = (dxp[idx] - dxm[idx]) / (2 * h)
-    for j in range(4):
-        up = u0.copy()
-        um = u0.copy()
-        up[j] += _STEP_U
-        um[j] -= _STEP_U
-        derivative(x0, up, wind, prm, dxp, aux)
-        derivative(x0, um, wind, prm, dxm, aux)
-        b[:, j] = (dxp[idx] - dxm[idx]) / (2 * _STEP_U)
-    bw = np.empty((8, 3))
-    for j in range(3):
-        wp = wind.copy()
-        wm = wind.copy()
-        for base in (cv.WIND_N, cv.WIND_HUB, cv.WIND_TAIL, cv.WIND_EMP):
-            wp[base + j] += _STEP[cv.U]
-            wm[base + j] -= _STEP[cv.U]
-        derivative(x0, u0, wp, prm, dxp, aux)
-        derivative(x0, u0, wm, prm, dxm, aux)
-        bw[:, j] = (dxp[idx] - dxm[idx]) / (2 * _STEP[cv.U])
+    a, b, bw = _jacobians(trim_result, LIN_STATE_INDEX, LIN_STATE_INDEX, wind_cols=True)
     return LinearModel(A=a, B=b, trim=trim_result, B_wind=bw)
 
 
@@ -153,29 +159,5 @@ def linearize_full(trim_result: TrimResult) -> tuple[np.ndarray, np.ndarray]:
 
     For controllers that regulate position and heading as well as the rigid-body states.
     """
-    x0 = trim_result.state
-    u0 = trim_result.control_vector
-    wind, prm = trim_result.wind, trim_result.params
-    dxp = np.empty(cv.N_STATE)
-    dxm = np.empty(cv.N_STATE)
-    aux = np.empty(cv.N_AUX)
-    a = np.empty((cv.N_STATE, cv.N_STATE))
-    b = np.empty((cv.N_STATE, 4))
-    steps = [_STEP.get(i, 1e-3) for i in range(cv.N_STATE)]
-    for j in range(cv.N_STATE):
-        xp = x0.copy()
-        xm = x0.copy()
-        xp[j] += steps[j]
-        xm[j] -= steps[j]
-        derivative(xp, u0, wind, prm, dxp, aux)
-        derivative(xm, u0, wind, prm, dxm, aux)
-        a[:, j] = (dxp - dxm) / (2 * steps[j])
-    for j in range(4):
-        up = u0.copy()
-        um = u0.copy()
-        up[j] += _STEP_U
-        um[j] -= _STEP_U
-        derivative(x0, up, wind, prm, dxp, aux)
-        derivative(x0, um, wind, prm, dxm, aux)
-        b[:, j] = (dxp - dxm) / (2 * _STEP_U)
+    a, b, _ = _jacobians(trim_result, range(cv.N_STATE), range(cv.N_STATE), wind_cols=False)
     return a, b

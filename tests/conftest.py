@@ -34,3 +34,41 @@ def bo105_ref() -> dict:
 @pytest.fixture(scope="session")
 def bo105_hover(bo105):
     return heligym.trim(bo105, speed_kt=0.0)
+
+
+def assert_vector_matches_singles(env_id: str, kw: dict, n: int, seed: int, steps: int, period: int,
+                                  calm_steps: int, min_resets: int = 1) -> None:
+    """Sub-env i of the native vector env follows a single env seeded ``seed + i`` exactly.
+
+    Actions near the trim (``calm_steps`` of every ``period``, so episodes truncate) with bursts
+    of large ones (so they crash); the singles are reset the step after they end (gymnasium's
+    NEXT_STEP autoreset). Observations, rewards, flags and the hub wind must be identical.
+    """
+    import gymnasium as gym
+    import numpy as np
+
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
+    singles = [gym.make(env_id, **kw).unwrapped for _ in range(n)]
+    obs, _ = venv.reset(seed=seed)
+    for i, e in enumerate(singles):
+        o, _ = e.reset(seed=seed + i)
+        assert np.array_equal(o, obs[i])
+    rng = np.random.default_rng(seed)
+    trim_a = singles[0]._task[0, 8:12].astype(np.float32)
+    pending = [False] * n
+    resets = 0
+    for k in range(steps):
+        noise = 0.05 if k % period < calm_steps else 1.0
+        act = (trim_a + rng.uniform(-noise, noise, (n, 4))).astype(np.float32)
+        vo, vr, vt, vtr, vinfo = venv.step(act)
+        for i, e in enumerate(singles):
+            if pending[i]:
+                o, _ = e.reset()
+                r, t, tr = 0.0, False, False
+                resets += 1
+            else:
+                o, r, t, tr, info = e.step(act[i])
+                assert all(info["wind"][c] == vinfo["wind"][c][i] for c in "nedpqr")
+            assert np.array_equal(o, vo[i]) and r == vr[i] and t == vt[i] and tr == vtr[i]
+            pending[i] = t or tr
+    assert resets >= min_resets  # the comparison went through autoresets

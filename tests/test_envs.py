@@ -13,6 +13,8 @@ import pytest
 import heligym  # noqa: F401  (registers the environments)
 from heligym.tasks import OBS_NAMES
 
+from .conftest import assert_vector_matches_singles
+
 IDS = ["heligym/Hover-v0", "heligym/ForwardFlight-v0"]
 
 
@@ -204,32 +206,8 @@ def test_render_rgb_array_changes_with_state():
 # ------------------------------------------------------------------------------ vector env
 @pytest.mark.parametrize("env_id", IDS)
 def test_vector_env_equals_single_envs(env_id):
-    n, seed = 4, 100
     kw = dict(reset_noise={"velocity_mps": 1.0, "attitude_deg": 3.0}, max_episode_seconds=3.0)
-    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
-    singles = [gym.make(env_id, **kw).unwrapped for _ in range(n)]
-    obs, _ = venv.reset(seed=seed)
-    for i, e in enumerate(singles):
-        o, _ = e.reset(seed=seed + i)
-        assert np.array_equal(o, obs[i])
-    rng = np.random.default_rng(0)
-    trim_a = singles[0]._task[0, 8:12].astype(np.float32)
-    pending = [False] * n
-    resets = 0
-    for k in range(400):
-        noise = 0.05 if k % 200 < 150 else 1.0  # mostly near trim (truncations), bursts that crash
-        act = (trim_a + rng.uniform(-noise, noise, (n, 4))).astype(np.float32)
-        vo, vr, vt, vtr, _ = venv.step(act)
-        for i, e in enumerate(singles):
-            if pending[i]:  # NEXT_STEP autoreset: this step resets sub-env i
-                o, _ = e.reset()
-                r, t, tr = 0.0, False, False
-                resets += 1
-            else:
-                o, r, t, tr, _ = e.step(act[i])
-            assert np.array_equal(o, vo[i]) and r == vr[i] and t == vt[i] and tr == vtr[i]
-            pending[i] = t or tr
-    assert resets > 0  # the comparison went through autoresets
+    assert_vector_matches_singles(env_id, kw, n=4, seed=100, steps=400, period=200, calm_steps=150)
 
 
 def test_vector_env_bad_action_shape():

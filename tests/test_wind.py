@@ -33,7 +33,7 @@ from heligym.wind import (
     von_karman_psd,
 )
 
-from .conftest import load_reference
+from .conftest import assert_vector_matches_singles, load_reference
 
 FT = 0.3048
 KT = 1852.0 / 3600.0
@@ -653,34 +653,9 @@ def test_gust_rejection_info_wind_is_finite_changes_and_has_gusts():
 
 
 def test_gust_rejection_vector_env_equals_single_envs():
-    n, seed = 3, 40
     # early gusts so that the short episodes (and their autoresets) include them
     wind = {"turbulence": {"model": "dryden", "intensity": "moderate"},
             "random_gusts": {"count": (1, 3), "amplitude_mps": (1.0, 4.0), "length_m": (15.0, 60.0),
                              "start_s": (0.1, 1.2)}}
-    kw = dict(max_episode_seconds=1.5, wind=wind)
-    venv = gym.make_vec(GUST_ENV, num_envs=n, vectorization_mode="vector_entry_point", **kw)
-    singles = [gym.make(GUST_ENV, **kw).unwrapped for _ in range(n)]
-    obs, _ = venv.reset(seed=seed)
-    for i, e in enumerate(singles):
-        o, _ = e.reset(seed=seed + i)
-        assert np.array_equal(o, obs[i])
-    rng = np.random.default_rng(1)
-    trim_a = singles[0]._task[0, 8:12].astype(np.float32)
-    pending = [False] * n
-    resets = 0
-    for k in range(200):
-        noise = 0.05 if k % 100 < 80 else 1.0  # mostly near trim (truncations), bursts that may crash
-        act = (trim_a + rng.uniform(-noise, noise, (n, 4))).astype(np.float32)
-        vo, vr, vt, vtr, vinfo = venv.step(act)
-        for i, e in enumerate(singles):
-            if pending[i]:  # NEXT_STEP autoreset: this step resets sub-env i
-                o, _ = e.reset()
-                r, t, tr = 0.0, False, False
-                resets += 1
-            else:
-                o, r, t, tr, info = e.step(act[i])
-                assert all(info["wind"][c] == vinfo["wind"][c][i] for c in "nedpqr")
-            assert np.array_equal(o, vo[i]) and r == vr[i] and t == vt[i] and tr == vtr[i]
-            pending[i] = t or tr
-    assert resets >= n  # the comparison went through autoresets
+    assert_vector_matches_singles(GUST_ENV, dict(max_episode_seconds=1.5, wind=wind), n=3, seed=40, steps=200,
+                                  period=100, calm_steps=80, min_resets=3)
