@@ -2,7 +2,8 @@
 
 Every agent has ``act(obs, info) -> action`` (float32 sticks, shape (4,) for a single env or
 (N, 4) for a vector env) and ``reset()``. ``make_agent(name_or_path, env)`` builds one:
-``"lqr"`` (scheduled discrete LQR with integral action), ``"trim"`` (holds the trim sticks),
+``"pid"`` (cascaded PID, gains per aircraft in ``agents/config``), ``"lqr"`` (scheduled
+discrete LQR with integral action), ``"trim"`` (holds the trim sticks),
 ``"random"`` (uniform sticks, seeded). ``heligym`` never imports this package.
 """
 
@@ -13,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from .lqr import LQRAgent
+from .pid import PIDAgent
 
 
 class TrimHoldAgent:
@@ -45,7 +47,7 @@ class RandomAgent:
         return self._rng.uniform(-1.0, 1.0, shape).astype(np.float32)
 
 
-AGENTS = {"lqr": LQRAgent, "trim": TrimHoldAgent, "random": RandomAgent}
+AGENTS = {"pid": PIDAgent, "lqr": LQRAgent, "trim": TrimHoldAgent, "random": RandomAgent}
 
 
 def make_agent(name_or_path: str, env, **kwargs: Any):
@@ -55,4 +57,4 @@ def make_agent(name_or_path: str, env, **kwargs: Any):
     raise ValueError(f"agent={name_or_path!r} is unknown; expected one of {tuple(AGENTS)}")
 
 
-__all__ = ["AGENTS", "LQRAgent", "RandomAgent", "TrimHoldAgent", "make_agent"]
+__all__ = ["AGENTS", "LQRAgent", "PIDAgent", "RandomAgent", "TrimHoldAgent", "make_agent"]

@@ -1,4 +1,5 @@
-"""The ``heligym`` command: heligym's own subcommands plus ``fly`` (agents need this package).
+"""The ``heligym`` command: heligym's own subcommands plus ``fly`` and ``eval`` (agents need
+this package; ``heligym`` itself never imports it).
 
 ``heligym fly AGENT [ENV_ID] [--seconds T] [--seed S] [--speed-kt V] [--gust-mps A]
 [--gust-direction DIR] [--gust-length-m L | --gust-duration-s D] [--gust-start-s S]
@@ -14,6 +15,7 @@ from collections.abc import Sequence
 from heligym import cli as core
 
 from . import AGENTS
+from .evaluate import evaluate
 from .fly import fly, gust_wind
 
 
@@ -36,6 +38,36 @@ def cmd_fly(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_eval(args: argparse.Namespace) -> int:
+    """Evaluate an agent over seeded episodes and print the metrics table."""
+    import json
+    import math
+
+    kw: dict = {"max_episode_seconds": args.seconds}
+    if args.speed_kt is not None:
+        kw["speed_kt"] = args.speed_kt
+    if args.intensity is not None:
+        kw["wind"] = {"turbulence": {"model": "dryden", "intensity": args.intensity},
+                      "random_gusts": {"count": (1, 3), "amplitude_mps": (1.0, 4.0), "length_m": (15.0, 60.0),
+                                       "start_s": (2.0, max(2.0, args.seconds - 5.0))}}
+    res = evaluate(args.agent, args.env, episodes=args.episodes, seed=args.seed, **kw)
+    rows = [("return", f"{res['return']:.1f} +- {res['return_std']:.1f}"),
+            ("success rate", f"{100 * res['success_rate']:.0f} %"),
+            ("RMS position error [m]", f"{res['rms_pos_m']:.3f}"),
+            ("RMS velocity error [m/s]", f"{res['rms_vel_mps']:.3f}"),
+            ("RMS attitude error [deg]", f"{math.degrees(res['rms_att_rad']):.2f}"),
+            ("control effort [stick RMS]", f"{res['control_effort']:.4f}"),
+            ("episode length [steps]", f"{res['length']:.0f}"),
+            ("terminations", ", ".join(res["terminations"]) or "none")]
+    print(f"{args.agent} on {args.env}, {args.episodes} episodes from seed {args.seed}")
+    for k, v in rows:
+        print(f"  {k:>28}  {v}")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(res, fh, indent=1)
+    return 0
+
+
 def add_agent_commands(sub) -> None:
     """Add ``fly`` to heligym's subparsers."""
     f = sub.add_parser("fly", help="fly one episode of a baseline agent (summary and plot)")
@@ -53,6 +85,18 @@ def add_agent_commands(sub) -> None:
     f.add_argument("--turbulence", choices=("light", "moderate", "severe"), default=None, help="add Dryden turbulence")
     f.add_argument("--plot", metavar="FILE.png", help="write a PNG of the time histories")
     f.set_defaults(func=cmd_fly)
+
+    e = sub.add_parser("eval", help="evaluate a baseline agent over seeded episodes")
+    e.add_argument("agent", choices=sorted(AGENTS), help="baseline agent")
+    e.add_argument("env", nargs="?", default="heligym/Hover-v0", help="environment id (default heligym/Hover-v0)")
+    e.add_argument("--episodes", type=int, default=5, metavar="N", help="number of episodes")
+    e.add_argument("--seed", type=int, default=0, metavar="S", help="first seed")
+    e.add_argument("--seconds", type=float, default=30.0, metavar="T", help="episode length, s")
+    e.add_argument("--speed-kt", type=float, default=None, metavar="V", help="airspeed (ForwardFlight/GustRejection)")
+    e.add_argument("--intensity", choices=("light", "moderate", "severe"), default=None,
+                   help="Dryden turbulence and random gusts (GustRejection)")
+    e.add_argument("--json", metavar="FILE", help="write the metrics as JSON")
+    e.set_defaults(func=cmd_eval)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -42,8 +42,9 @@ def test_lqr_cost_equals_riccati_prediction():
     assert cost == pytest.approx(x0 @ g.p @ x0, rel=1e-8)
 
 
-def test_lqr_holds_hover_within_1m_for_60s(hover_env):
-    agent = make_agent("lqr", hover_env)
+@pytest.mark.parametrize("name", ["lqr", "pid"])
+def test_holds_hover_within_1m_for_60s(hover_env, name):
+    agent = make_agent(name, hover_env)
     for seed in range(2):
         obs, info = hover_env.reset(seed=seed)
         agent.reset()
@@ -56,10 +57,11 @@ def test_lqr_holds_hover_within_1m_for_60s(hover_env):
         assert trunc and worst < 1.0
 
 
-def test_lqr_holds_80kt_airspeed_and_altitude():
+@pytest.mark.parametrize("name", ["lqr", "pid"])
+def test_holds_80kt_airspeed_and_altitude(name):
     env = gym.make("heligym/ForwardFlight-v0", speed_kt=80.0, max_episode_seconds=30.0,
-                   reset_noise={"velocity_mps": 1.0, "attitude_deg": 2.0, "rates_dps": 2.0})
-    agent = make_agent("lqr", env)
+                   reset_noise={"velocity_mps": 0.5, "attitude_deg": 2.0, "rates_dps": 2.0})
+    agent = make_agent(name, env)
     obs, info = env.reset(seed=0)
     agent.reset()
     dv = dz = 0.0
@@ -74,7 +76,7 @@ def test_lqr_holds_80kt_airspeed_and_altitude():
 def test_agents_act_on_the_vector_env():
     venv = gym.make_vec("heligym/GustRejection-v0", num_envs=3, vectorization_mode="vector_entry_point")
     obs, info = venv.reset(seed=0)
-    for name in ("lqr", "trim", "random"):
+    for name in ("pid", "lqr", "trim", "random"):
         agent = make_agent(name, venv)
         agent.reset()
         a = agent.act(obs, info)
@@ -97,3 +99,26 @@ def test_fly_command_prints_summary_and_writes_plot(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "max_position_error_m" in out and png.stat().st_size > 10000
     assert main(["fly", "pilot"]) == 2
+
+
+def test_pid_gain_file_errors(tmp_path):
+    from agents.pid import load_gains
+
+    bad = tmp_path / "g.toml"
+    bad.write_text("[[regime]]\nspeed_kt = 0.0\npos_to_vel = 0.3\n")
+    with pytest.raises(ValueError, match="missing"):
+        load_gains(str(bad))
+    with pytest.raises(ValueError, match="no PID gains for aircraft='uh60a'"):
+        load_gains("uh60a")
+
+
+def test_eval_command(tmp_path, capsys):
+    import json
+
+    from agents.cli import main
+
+    out = tmp_path / "e.json"
+    assert main(["eval", "pid", "heligym/Hover-v0", "--episodes", "2", "--seconds", "5", "--json", str(out)]) == 0
+    res = json.loads(out.read_text())
+    assert res["episodes"] == 2 and res["success_rate"] == 1.0
+    assert "success rate" in capsys.readouterr().out

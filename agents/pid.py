@@ -1,0 +1,137 @@
+"""Cascaded PID baseline with trim feed-forward, anti-windup and output limits.
+
+Loops (classical helicopter SCAS/autopilot structure; Padfield 2007 ch. 6): position error ->
+commanded velocity (limited) -> commanded attitude from the velocity error (limited, with
+integral) -> commanded rate -> cyclic; altitude -> collective (PID on height and vertical
+speed); heading -> pedal (PID with yaw-rate damping). All loops add to the episode's trim
+controls (feed-forward). Errors are taken in the target-heading frame. In forward flight
+the longitudinal velocity loop holds the target airspeed instead of a position. Gains per
+regime from a TOML file (``agents/config/pid_<aircraft>.toml``), interpolated in airspeed.
+Acts on single and vector envs (rows).
+"""
+
+from __future__ import annotations
+
+import sys
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from heligym import conventions as cv
+from heligym import tasks as tk
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+GAIN_KEYS = ("pos_to_vel", "max_vel_cmd_mps", "vel_to_att", "vel_integral", "max_att_cmd_rad", "att_to_rate",
+             "rate_to_cyclic_q", "rate_to_cyclic_p", "alt_p", "alt_d", "alt_i", "yaw_p", "yaw_d", "yaw_i",
+             "integral_limit")
+
+
+def load_gains(path_or_aircraft: str) -> tuple[np.ndarray, np.ndarray]:
+    """(speeds_kt (R,), gains (R, len(GAIN_KEYS))) from a PID TOML file or a bundled aircraft name."""
+    p = Path(path_or_aircraft)
+    if p.suffix == ".toml":
+        text, src = p.read_text(), str(p)
+    else:
+        res = resources.files("agents").joinpath("config", f"pid_{path_or_aircraft}.toml")
+        if not res.is_file():
+            raise ValueError(f"no PID gains for aircraft={path_or_aircraft!r} (agents/config/pid_<name>.toml)")
+        text, src = res.read_text(), f"agents/config/pid_{path_or_aircraft}.toml"
+    regimes = tomllib.loads(text).get("regime", [])
+    if not regimes:
+        raise ValueError(f"{src}: no [[regime]] tables")
+    rows = []
+    for k, r in enumerate(regimes):
+        for key in r:
+            if key not in GAIN_KEYS + ("speed_kt",):
+                raise ValueError(f"{src}: regime {k} unknown key {key!r}")
+        missing = [g for g in GAIN_KEYS + ("speed_kt",) if g not in r]
+        if missing:
+            raise ValueError(f"{src}: regime {k} missing {missing}")
+        rows.append([float(r["speed_kt"])] + [float(r[g]) for g in GAIN_KEYS])
+    arr = np.array(sorted(rows))
+    return arr[:, 0], arr[:, 1:]
+
+
+class PIDAgent:
+    """``PIDAgent(env, gains=None)``: ``act(obs, info)``, ``reset()``; gains file per aircraft."""
+
+    def __init__(self, env, gains: str | None = None) -> None:
+        base = env.unwrapped if hasattr(env, "unwrapped") else env
+        self.config = base.config
+        self.hover = base.kind == tk.KIND_HOVER
+        self.dt = 1.0 / self.config.control_hz
+        self.speeds, self.gains = load_gains(gains or self.config.aircraft.name)
+        rng = self.config.aircraft.control_ranges
+        self.mid = rng.mean(axis=1)
+        self.half = 0.5 * (rng[:, 1] - rng[:, 0])
+        self._state: dict | None = None
+
+    def reset(self) -> None:
+        self._state = None
+
+    def _g(self, airspeed_kt: np.ndarray) -> dict[str, np.ndarray]:
+        v = np.clip(airspeed_kt, self.speeds[0], self.speeds[-1])
+        cols = [np.interp(v, self.speeds, self.gains[:, k]) for k in range(len(GAIN_KEYS))]
+        return dict(zip(GAIN_KEYS, cols))
+
+    def act(self, obs, info) -> np.ndarray:
+        st, tg = info["state"], info["target"]
+        single = np.ndim(st["x"]) == 0
+
+        def f(d, k):
+            return np.atleast_1d(np.asarray(d[k], dtype=float))
+
+        n = f(st, "x").size
+        if self._state is None or self._state["trim"].shape[0] != n or "trim_action" in info:
+            trim = np.atleast_2d(np.asarray(info["trim_action"], dtype=float))
+            self._state = {"trim": np.broadcast_to(trim, (n, 4)).copy(), "trim_att": (f(st, "phi"), f(st, "theta")),
+                           "iv": np.zeros((n, 2)), "iz": np.zeros(n), "ipsi": np.zeros(n)}
+        s = self._state
+        g = self._g(f(tg, "speed_mps") / cv.KT_TO_MPS)
+        psi_t = f(tg, "psi")
+        c, sn = np.cos(psi_t), np.sin(psi_t)
+        dn, de = f(st, "x") - f(tg, "x"), f(st, "y") - f(tg, "y")
+        e_fwd, e_right = c * dn + sn * de, -sn * dn + c * de
+        # ground velocity in the heading frame (from body velocities and attitude)
+        x = np.stack([f(st, k) for k in ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")], axis=1)
+        vel = np.empty((n, 3))
+        for i in range(n):
+            m = cv.dcm(x[i, 6], x[i, 7], x[i, 8])
+            vel[i] = m.T @ x[i, :3]
+        v_fwd, v_right, v_down = c * vel[:, 0] + sn * vel[:, 1], -sn * vel[:, 0] + c * vel[:, 1], vel[:, 2]
+        lim = g["max_vel_cmd_mps"]
+        if self.hover:
+            vcmd_fwd = np.clip(-g["pos_to_vel"] * e_fwd, -lim, lim)
+        else:
+            vcmd_fwd = f(tg, "speed_mps")
+        vcmd_right = np.clip(-g["pos_to_vel"] * e_right, -lim, lim)
+        ev = np.stack([vcmd_fwd - v_fwd, vcmd_right - v_right], axis=1)
+        il = g["integral_limit"][:, None]
+        s["iv"] = np.clip(s["iv"] + ev * self.dt, -il / np.maximum(g["vel_integral"][:, None], 1e-9),
+                          il / np.maximum(g["vel_integral"][:, None], 1e-9))
+        att_lim = g["max_att_cmd_rad"]
+        phi0, th0 = s["trim_att"]
+        dpsi = np.arctan2(np.sin(x[:, 8] - psi_t), np.cos(x[:, 8] - psi_t))
+        # faster forward flight -> nose down; moving right -> roll right
+        th_cmd = th0 - np.clip(g["vel_to_att"] * ev[:, 0] + g["vel_integral"] * s["iv"][:, 0], -att_lim, att_lim)
+        ph_cmd = phi0 + np.clip(g["vel_to_att"] * ev[:, 1] + g["vel_integral"] * s["iv"][:, 1], -att_lim, att_lim)
+        q_cmd = g["att_to_rate"] * (th_cmd - x[:, 7])
+        p_cmd = g["att_to_rate"] * (ph_cmd - x[:, 6])
+        du = np.zeros((n, 4))
+        du[:, 1] = g["rate_to_cyclic_q"] * (q_cmd - x[:, 4])   # theta1s > 0: disc aft, nose up
+        du[:, 2] = -g["rate_to_cyclic_p"] * (p_cmd - x[:, 3])  # theta1c > 0: disc to port, roll left
+        ez = f(st, "z") - f(tg, "z")  # positive: below the target
+        s["iz"] = np.clip(s["iz"] + ez * self.dt, -g["integral_limit"] / np.maximum(g["alt_i"], 1e-9),
+                          g["integral_limit"] / np.maximum(g["alt_i"], 1e-9))
+        du[:, 0] = g["alt_p"] * ez + g["alt_d"] * v_down + g["alt_i"] * s["iz"]
+        s["ipsi"] = np.clip(s["ipsi"] + dpsi * self.dt, -g["integral_limit"] / np.maximum(g["yaw_i"], 1e-9),
+                            g["integral_limit"] / np.maximum(g["yaw_i"], 1e-9))
+        # heading right of target -> more tail-rotor thrust (nose left)
+        du[:, 3] = g["yaw_p"] * dpsi + g["yaw_d"] * x[:, 5] + g["yaw_i"] * s["ipsi"]
+        a = np.clip(s["trim"] + du / self.half, -1.0, 1.0).astype(np.float32)
+        return a[0] if single else a
