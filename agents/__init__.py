@@ -51,10 +51,18 @@ AGENTS = {"pid": PIDAgent, "lqr": LQRAgent, "trim": TrimHoldAgent, "random": Ran
 
 
 def make_agent(name_or_path: str, env, **kwargs: Any):
-    """Build the agent ``name_or_path`` for ``env`` (a single or vector heligym env)."""
+    """Build the agent ``name_or_path`` for ``env`` (a single or vector heligym env): a
+    baseline name, or the path of a saved stable-baselines3 model (directory with
+    ``model.zip`` and ``vecnormalize.pkl``, or the zip itself)."""
     if name_or_path in AGENTS:
         return AGENTS[name_or_path](env, **kwargs)
-    raise ValueError(f"agent={name_or_path!r} is unknown; expected one of {tuple(AGENTS)}")
+    from pathlib import Path
+
+    if Path(name_or_path).exists():
+        from .train import SB3Agent
+
+        return SB3Agent(env, name_or_path)
+    raise ValueError(f"agent={name_or_path!r} is unknown; expected one of {tuple(AGENTS)} or a saved model path")
 
 
 __all__ = ["AGENTS", "LQRAgent", "PIDAgent", "RandomAgent", "TrimHoldAgent", "make_agent"]

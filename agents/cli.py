@@ -1,5 +1,5 @@
-"""The ``heligym`` command: heligym's own subcommands plus ``fly`` and ``eval`` (agents need
-this package; ``heligym`` itself never imports it).
+"""The ``heligym`` command: heligym's own subcommands plus ``fly`` and ``eval`` and ``train``
+(agents need this package; ``heligym`` itself never imports it).
 
 ``heligym fly AGENT [ENV_ID] [--seconds T] [--seed S] [--speed-kt V] [--gust-mps A]
 [--gust-direction DIR] [--gust-length-m L | --gust-duration-s D] [--gust-start-s S]
@@ -68,6 +68,16 @@ def cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_train(args: argparse.Namespace) -> int:
+    """Train PPO or SAC and save the model with its normalization statistics."""
+    from .train import train
+
+    out = train(args.algo, args.env, total_timesteps=args.timesteps, seed=args.seed, out_dir=args.out,
+                hyperparams=args.hyperparams, progress_bar=not args.no_progress)
+    print(f"saved {out / 'model.zip'} (+ vecnormalize.pkl, train.json); evaluate with: heligym eval {out} {args.env}")
+    return 0
+
+
 def add_agent_commands(sub) -> None:
     """Add ``fly`` to heligym's subparsers."""
     f = sub.add_parser("fly", help="fly one episode of a baseline agent (summary and plot)")
@@ -87,7 +97,7 @@ def add_agent_commands(sub) -> None:
     f.set_defaults(func=cmd_fly)
 
     e = sub.add_parser("eval", help="evaluate a baseline agent over seeded episodes")
-    e.add_argument("agent", choices=sorted(AGENTS), help="baseline agent")
+    e.add_argument("agent", help=f"baseline agent ({', '.join(sorted(AGENTS))}) or a saved model directory")
     e.add_argument("env", nargs="?", default="heligym/Hover-v0", help="environment id (default heligym/Hover-v0)")
     e.add_argument("--episodes", type=int, default=5, metavar="N", help="number of episodes")
     e.add_argument("--seed", type=int, default=0, metavar="S", help="first seed")
@@ -97,6 +107,16 @@ def add_agent_commands(sub) -> None:
                    help="Dryden turbulence and random gusts (GustRejection)")
     e.add_argument("--json", metavar="FILE", help="write the metrics as JSON")
     e.set_defaults(func=cmd_eval)
+
+    t = sub.add_parser("train", help="train PPO or SAC (stable-baselines3) on a heligym env")
+    t.add_argument("algo", choices=("ppo", "sac"), help="algorithm")
+    t.add_argument("env", nargs="?", default="heligym/Hover-v0", help="environment id")
+    t.add_argument("--timesteps", type=int, default=1_000_000, metavar="N", help="total environment steps")
+    t.add_argument("--seed", type=int, default=0, metavar="S", help="seed")
+    t.add_argument("--out", default="runs/model", metavar="DIR", help="output directory")
+    t.add_argument("--hyperparams", default=None, metavar="FILE.toml", help="hyperparameter file (RL Zoo style)")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    t.set_defaults(func=cmd_train)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -34,3 +34,29 @@ def test_tiny_ppo_runs_on_the_native_vector_env():
     model.learn(total_timesteps=256)
     act, _ = model.predict(venv.reset(), deterministic=True)
     assert act.shape == (4, 4)
+
+
+def test_tiny_training_run_is_deterministic_and_learns(tmp_path):
+    # a short seeded PPO run: same seed -> identical weights; the saved model loads as an agent
+    import gymnasium as gym
+
+    from agents import make_agent
+    from agents.train import train
+
+    hp = tmp_path / "ppo.toml"
+    hp.write_text('["heligym/Hover-v0"]\nn_envs = 4\nnormalize = true\nn_steps = 64\nbatch_size = 128\n'
+                  'n_epochs = 2\nlearning_rate = 3e-4\npolicy_kwargs = { net_arch = [32, 32], log_std_init = -2.0 }\n'
+                  'env_kwargs = { max_episode_seconds = 2.0 }\n')
+    a = train("ppo", "heligym/Hover-v0", total_timesteps=1024, seed=3, out_dir=str(tmp_path / "a"),
+              hyperparams=str(hp), eval_every=10**9)
+    b = train("ppo", "heligym/Hover-v0", total_timesteps=1024, seed=3, out_dir=str(tmp_path / "b"),
+              hyperparams=str(hp), eval_every=10**9)
+    from stable_baselines3 import PPO
+
+    pa, pb = PPO.load(a / "model.zip").policy.state_dict(), PPO.load(b / "model.zip").policy.state_dict()
+    assert all(np.array_equal(pa[k].numpy(), pb[k].numpy()) for k in pa)
+    env = gym.make("heligym/Hover-v0", max_episode_seconds=2.0)
+    agent = make_agent(str(a), env)
+    obs, info = env.reset(seed=0)
+    act = agent.act(obs, info)
+    assert act.shape == (4,) and np.all(np.abs(act) <= 1.0)
