@@ -104,7 +104,8 @@ def _observe(x, aux, task, prev_action, obs):
     for i in range(4):
         obs[19 + i] = prev_action[i]
     for i in range(N_OBS):
-        obs[i] = min(max(obs[i], -OBS_LIMIT), OBS_LIMIT)
+        # a non-finite entry (only from a state injected from outside) reads as 0: never NaN
+        obs[i] = min(max(obs[i], -OBS_LIMIT), OBS_LIMIT) if math.isfinite(obs[i]) else 0.0
 
 
 @njit(cache=True, error_model="numpy")
