@@ -141,8 +141,8 @@ TRIM = gym.make("heligym/GustRejection-v0").unwrapped.reset(seed=7)[1]["trim_act
 
 def test_bit_identical_across_processes():
     here = _trajectory_digest()
-    code = ("import sys; sys.path.insert(0, %r); import tests.test_reliability as t; print(t._trajectory_digest())"
-            % str(ROOT))
+    code = (f"import sys; sys.path.insert(0, {str(ROOT)!r}); import tests.test_reliability as t; "
+            "print(t._trajectory_digest())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip().splitlines()[-1] == here
 
