@@ -193,3 +193,55 @@ def test_soak_ten_million_steps():
     r = _soak()(steps=10_000_000, num_envs=1024, seed=0)
     assert r["nan_or_out_of_bounds"] == 0
     assert set(r["terminations"]) <= REASONS
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(inertia=st.floats(0.8, 1.2), hub_x=st.floats(-0.2, 0.1), tail_area=st.floats(0.5, 1.5),
+       kbeta=st.floats(0.7, 1.3), speed=st.sampled_from([0.0, 40.0, 100.0]))
+def test_perturbed_aircraft_trim_and_fly_finite(bo105, inertia, hub_x, tail_area, kbeta, speed):
+    ac = bo105.replace(**{
+        "mass.Iyy_kg_m2": bo105["mass"]["Iyy_kg_m2"] * inertia,
+        "mass.Ixx_kg_m2": bo105["mass"]["Ixx_kg_m2"] * inertia,
+        "main_rotor.hub_position_m": [hub_x, 0.0, -1.48],
+        "tailplane.area_m2": bo105["tailplane"]["area_m2"] * tail_area,
+        "main_rotor.hub_stiffness_Nm_per_rad": bo105["main_rotor"]["hub_stiffness_Nm_per_rad"] * kbeta,
+    })
+    t = heligym.trim(ac, speed_kt=speed)
+    assert t.converged
+    env_id = "heligym/Hover-v0" if speed == 0 else "heligym/ForwardFlight-v0"
+    env = gym.make(env_id, aircraft=ac, max_episode_seconds=1.0, **({} if speed == 0 else {"speed_kt": speed}))
+    obs, info = env.reset(seed=0)
+    for _ in range(50):
+        obs, r, term, trunc, info = env.step(env.unwrapped._core.trim_actions[0])
+        assert np.all(np.isfinite(obs)) and 0 <= r <= 1
+        if term or trunc:
+            break
+
+
+def test_rendering_does_not_change_the_trajectory():
+    pytest.importorskip("pygame")
+    a = gym.make("heligym/GustRejection-v0", max_episode_seconds=1.0)
+    b = gym.make("heligym/GustRejection-v0", max_episode_seconds=1.0, render_mode="rgb_array")
+    oa, ia = a.reset(seed=5)
+    ob, ib = b.reset(seed=5)
+    assert np.array_equal(oa, ob)
+    for _ in range(30):
+        b.render()
+        ra, rb = a.step(ia["trim_action"]), b.step(ib["trim_action"])
+        assert np.array_equal(ra[0], rb[0]) and ra[1] == rb[1]
+    b.close()
+
+
+def test_saved_sb3_model_round_trips_exactly(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+
+    from agents.sb3_vec import HeligymSB3VecEnv
+
+    venv = HeligymSB3VecEnv("heligym/Hover-v0", num_envs=2, seed=0, max_episode_seconds=1.0)
+    model = PPO("MlpPolicy", venv, n_steps=16, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(64)
+    model.save(tmp_path / "m.zip")
+    loaded = PPO.load(tmp_path / "m.zip", device="cpu")
+    obs = venv.reset()
+    assert np.array_equal(model.predict(obs, deterministic=True)[0], loaded.predict(obs, deterministic=True)[0])
