@@ -4,7 +4,9 @@ Every agent has ``act(obs, info) -> action`` (float32 sticks, shape (4,) for a s
 (N, 4) for a vector env) and ``reset()``. ``make_agent(name_or_path, env)`` builds one:
 ``"pid"`` (cascaded PID, gains per aircraft in ``agents/config``), ``"lqr"`` (scheduled
 discrete LQR with integral action), ``"trim"`` (holds the trim sticks),
-``"random"`` (uniform sticks, seeded). ``heligym`` never imports this package.
+``"random"`` (uniform sticks, seeded), the pretrained PPO policies ``"ppo-hover"`` and
+``"ppo-gust"``, or the path of a model saved by ``heligym train``. ``heligym`` never imports
+this package.
 """
 
 from __future__ import annotations
@@ -48,6 +50,9 @@ class RandomAgent:
 
 
 AGENTS = {"pid": PIDAgent, "lqr": LQRAgent, "trim": TrimHoldAgent, "random": RandomAgent}
+# Pretrained stable-baselines3 policies shipped with the package (train.json in each folder
+# says how each was trained and the command that reproduces it).
+PRETRAINED = {"ppo-hover": "pretrained/ppo-hover", "ppo-gust": "pretrained/ppo-gust"}
 
 
 def make_agent(name_or_path: str, env, **kwargs: Any):
@@ -58,11 +63,21 @@ def make_agent(name_or_path: str, env, **kwargs: Any):
         return AGENTS[name_or_path](env, **kwargs)
     from pathlib import Path
 
+    if name_or_path in PRETRAINED:
+        from importlib import resources
+
+        from .train import SB3Agent
+
+        folder = resources.files("agents").joinpath(PRETRAINED[name_or_path])
+        if not folder.joinpath("model.zip").is_file():
+            raise ValueError(f"agent={name_or_path!r}: the pretrained policy is not installed")
+        return SB3Agent(env, str(folder))
     if Path(name_or_path).exists():
         from .train import SB3Agent
 
         return SB3Agent(env, name_or_path)
-    raise ValueError(f"agent={name_or_path!r} is unknown; expected one of {tuple(AGENTS)} or a saved model path")
+    raise ValueError(f"agent={name_or_path!r} is unknown; expected one of {tuple(AGENTS) + tuple(PRETRAINED)} "
+                     "or a saved model path")
 
 
 __all__ = ["AGENTS", "LQRAgent", "PIDAgent", "RandomAgent", "TrimHoldAgent", "make_agent"]

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 from heligym import cli as core
 
-from . import AGENTS
+from . import AGENTS, PRETRAINED
 from .evaluate import evaluate
 from .fly import fly, gust_wind
 
@@ -81,7 +81,8 @@ def cmd_train(args: argparse.Namespace) -> int:
 def add_agent_commands(sub) -> None:
     """Add ``fly`` to heligym's subparsers."""
     f = sub.add_parser("fly", help="fly one episode of a baseline agent (summary and plot)")
-    f.add_argument("agent", choices=sorted(AGENTS), help="baseline agent")
+    names = ", ".join(sorted(AGENTS) + sorted(PRETRAINED))
+    f.add_argument("agent", help=f"agent ({names}) or a saved model directory")
     f.add_argument("env", nargs="?", default="heligym/Hover-v0", help="environment id (default heligym/Hover-v0)")
     f.add_argument("--seconds", type=float, default=30.0, metavar="T", help="episode length, s")
     f.add_argument("--seed", type=int, default=0, metavar="S", help="reset seed")
@@ -97,7 +98,7 @@ def add_agent_commands(sub) -> None:
     f.set_defaults(func=cmd_fly)
 
     e = sub.add_parser("eval", help="evaluate a baseline agent over seeded episodes")
-    e.add_argument("agent", help=f"baseline agent ({', '.join(sorted(AGENTS))}) or a saved model directory")
+    e.add_argument("agent", help=f"agent ({names}) or a saved model directory")
     e.add_argument("env", nargs="?", default="heligym/Hover-v0", help="environment id (default heligym/Hover-v0)")
     e.add_argument("--episodes", type=int, default=5, metavar="N", help="number of episodes")
     e.add_argument("--seed", type=int, default=0, metavar="S", help="first seed")

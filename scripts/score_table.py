@@ -19,7 +19,9 @@ import heligym
 from agents.evaluate import evaluate
 
 ROOT = Path(__file__).resolve().parents[1]
-AGENTS = ("pid", "lqr", "trim", "random")
+AGENTS = ("pid", "lqr", "ppo-hover", "ppo-gust", "trim", "random")
+# the PPO policies were trained on one task each; they are scored on the hover-type tasks only
+HOVER_ONLY = ("ppo-hover", "ppo-gust")
 
 
 def gust_wind(intensity: str, seconds: float) -> dict:
@@ -53,13 +55,21 @@ def main() -> None:
              "forward flight within 2 kt and 3 m; in gusts within 3 m).", "",
              f"Versions: heligym {heligym.__version__}, gymnasium {gymnasium.__version__}, numpy {np.__version__}, "
              f"Python {platform.python_version()}.", "",
-             "PPO and SAC rows are not in the table yet: no policies have been trained and shipped.", ""]
+             "PPO rows: the shipped policies `ppo-hover` (trained on Hover-v0, 3M steps, seed 0) and `ppo-gust` "
+             "(trained on GustRejection-v0); they are scored on the hover tasks they were trained for. No SAC policy "
+             "is shipped yet.", ""]
     header = ("| task | agent | return | success | RMS pos [m] | RMS vel [m/s] | RMS att [deg] | effort | "
               "length | terminations |")
     lines += [header, "|" + "---|" * 10]
     for name, env_id, kw in tasks(args.seconds):
         for agent in AGENTS:
-            r = evaluate(agent, env_id, episodes=args.episodes, seed=0, max_episode_seconds=args.seconds, **kw)
+            if agent in HOVER_ONLY and "ForwardFlight" in name:
+                continue
+            try:
+                    r = evaluate(agent, env_id, episodes=args.episodes, seed=0, max_episode_seconds=args.seconds, **kw)
+            except ValueError as exc:  # a pretrained policy that is not installed
+                print(f"skip {agent}: {exc}", file=sys.stderr)
+                continue
             term = ", ".join(sorted(set(r["terminations"]))) or "-"
             lines.append(
                 f"| {name} | {agent} | {r['return']:.0f} +- {r['return_std']:.0f} | {100 * r['success_rate']:.0f} % | "

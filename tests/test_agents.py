@@ -42,8 +42,10 @@ def test_lqr_cost_equals_riccati_prediction():
     assert cost == pytest.approx(x0 @ g.p @ x0, rel=1e-8)
 
 
-@pytest.mark.parametrize("name", ["lqr", "pid"])
+@pytest.mark.parametrize("name", ["lqr", "pid", "ppo-hover"])
 def test_holds_hover_within_1m_for_60s(hover_env, name):
+    if name.startswith("ppo"):
+        pytest.importorskip("stable_baselines3")
     agent = make_agent(name, hover_env)
     for seed in range(2):
         obs, info = hover_env.reset(seed=seed)
