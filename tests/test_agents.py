@@ -124,3 +124,17 @@ def test_eval_command(tmp_path, capsys):
     res = json.loads(out.read_text())
     assert res["episodes"] == 2 and res["success_rate"] == 1.0
     assert "success rate" in capsys.readouterr().out
+
+
+def test_pretrained_gust_policy_rejects_moderate_turbulence():
+    pytest.importorskip("stable_baselines3")
+    env = gym.make("heligym/GustRejection-v0", max_episode_seconds=30.0)
+    agent = make_agent("ppo-gust", env)
+    obs, info = env.reset(seed=0)
+    worst = 0.0
+    for _ in range(1500):
+        obs, _, term, trunc, info = env.step(agent.act(obs, info))
+        s, t = info["state"], info["target"]
+        worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
+        assert not term
+    assert trunc and worst < 3.0
