@@ -28,7 +28,8 @@ def cmd_fly(args: argparse.Namespace) -> int:
                      args.gust_start_s, args.turbulence)
     if wind is not None:
         kw["wind"] = wind
-    ep = fly(args.agent, args.env, seconds=args.seconds, seed=args.seed, **kw)
+    ep = fly(args.agent, args.env, seconds=args.seconds, seed=args.seed,
+             render="human" if args.render else None, video_dir=args.video, **kw)
     s = ep.summary()
     width = max(len(k) for k in s)
     for k, v in s.items():
@@ -50,7 +51,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         kw["wind"] = {"turbulence": {"model": "dryden", "intensity": args.intensity},
                       "random_gusts": {"count": (1, 3), "amplitude_mps": (1.0, 4.0), "length_m": (15.0, 60.0),
                                        "start_s": (2.0, max(2.0, args.seconds - 5.0))}}
-    res = evaluate(args.agent, args.env, episodes=args.episodes, seed=args.seed, **kw)
+    res = evaluate(args.agent, args.env, episodes=args.episodes, seed=args.seed, video_dir=args.video, **kw)
     rows = [("return", f"{res['return']:.1f} +- {res['return_std']:.1f}"),
             ("success rate", f"{100 * res['success_rate']:.0f} %"),
             ("RMS position error [m]", f"{res['rms_pos_m']:.3f}"),
@@ -95,6 +96,8 @@ def add_agent_commands(sub) -> None:
     f.add_argument("--gust-start-s", type=float, default=5.0, metavar="S", help="gust start time, s")
     f.add_argument("--turbulence", choices=("light", "moderate", "severe"), default=None, help="add Dryden turbulence")
     f.add_argument("--plot", metavar="FILE.png", help="write a PNG of the time histories")
+    f.add_argument("--render", action="store_true", help="show the flight in a window")
+    f.add_argument("--video", metavar="DIR", help="record an MP4 of the flight into DIR (needs moviepy)")
     f.set_defaults(func=cmd_fly)
 
     e = sub.add_parser("eval", help="evaluate a baseline agent over seeded episodes")
@@ -107,6 +110,7 @@ def add_agent_commands(sub) -> None:
     e.add_argument("--intensity", choices=("light", "moderate", "severe"), default=None,
                    help="Dryden turbulence and random gusts (GustRejection)")
     e.add_argument("--json", metavar="FILE", help="write the metrics as JSON")
+    e.add_argument("--video", metavar="DIR", help="record the first episode as MP4 into DIR (needs moviepy)")
     e.set_defaults(func=cmd_eval)
 
     t = sub.add_parser("train", help="train PPO or SAC (stable-baselines3) on a heligym env")

@@ -74,9 +74,17 @@ def run_episode(env, agent, seed: int) -> dict:
             "success": bool(ok and not term)}
 
 
-def evaluate(agent: str, env_id: str, episodes: int = 5, seed: int = 0, **env_kwargs) -> dict:
-    """Mean and spread of the episode metrics of ``agent`` on ``env_id`` (seeds seed..seed+N-1)."""
-    env = gym.make(env_id, **env_kwargs)
+def evaluate(agent: str, env_id: str, episodes: int = 5, seed: int = 0, video_dir: str | None = None,
+             **env_kwargs) -> dict:
+    """Mean and spread of the episode metrics of ``agent`` on ``env_id`` (seeds seed..seed+N-1);
+    ``video_dir``: record the first episode as MP4 (rendering does not change the dynamics)."""
+    if video_dir is not None:
+        from gymnasium.wrappers import RecordVideo
+
+        env = RecordVideo(gym.make(env_id, render_mode="rgb_array", **env_kwargs), video_dir,
+                          episode_trigger=lambda e: e == 0, name_prefix=f"{agent}", disable_logger=True)
+    else:
+        env = gym.make(env_id, **env_kwargs)
     pilot = make_agent(agent, env)
     eps = [run_episode(env, pilot, seed + k) for k in range(episodes)]
     env.close()

@@ -83,9 +83,18 @@ class Episode:
 
 
 def fly(agent: str, env_id: str = "heligym/Hover-v0", seconds: float = 30.0, seed: int = 0,
-        render: str | None = None, **env_kwargs) -> Episode:
-    """One seeded episode of ``agent`` (a ``make_agent`` name) on ``env_id``."""
+        render: str | None = None, video_dir: str | None = None, **env_kwargs) -> Episode:
+    """One seeded episode of ``agent`` (a ``make_agent`` name or model path) on ``env_id``.
+
+    ``render="human"`` shows it in a window; ``video_dir`` records an MP4 there (moviepy).
+    """
+    if video_dir is not None:
+        render = "rgb_array"
     env = gym.make(env_id, max_episode_seconds=seconds, render_mode=render, **env_kwargs)
+    if video_dir is not None:
+        from gymnasium.wrappers import RecordVideo
+
+        env = RecordVideo(env, video_dir, episode_trigger=lambda e: True, name_prefix="heligym", disable_logger=True)
     pilot = make_agent(agent, env)
     obs, info = env.reset(seed=seed)
     pilot.reset()

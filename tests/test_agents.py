@@ -138,3 +138,11 @@ def test_pretrained_gust_policy_rejects_moderate_turbulence():
         worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
         assert not term
     assert trunc and worst < 3.0
+
+
+def test_fly_records_a_video(tmp_path):
+    pytest.importorskip("moviepy")
+    from agents.cli import main
+
+    assert main(["fly", "lqr", "--seconds", "1", "--video", str(tmp_path)]) == 0
+    assert list(tmp_path.glob("*.mp4"))

@@ -60,3 +60,65 @@ def test_tiny_training_run_is_deterministic_and_learns(tmp_path):
     obs, info = env.reset(seed=0)
     act = agent.act(obs, info)
     assert act.shape == (4,) and np.all(np.abs(act) <= 1.0)
+
+
+def _mean_reward(agent_act, seconds=1.0, seeds=(0, 1, 2)):
+    import gymnasium as gym
+
+    env = gym.make("heligym/Hover-v0", max_episode_seconds=seconds)
+    total = 0.0
+    for s in seeds:
+        obs, info = env.reset(seed=s)
+        done = False
+        while not done:
+            obs, r, term, trunc, info = env.step(agent_act(obs))
+            total += r
+            done = term or trunc
+    return total / len(seeds)
+
+
+def test_tiny_ppo_run_learns_something(tmp_path):
+    # 1 s episodes, 40k steps: the trained policy earns more than the untrained one (seeded)
+    from stable_baselines3 import PPO
+
+    from agents import make_agent
+    from agents.train import train
+
+    hp = tmp_path / "ppo.toml"
+    hp.write_text('["heligym/Hover-v0"]\nn_envs = 8\nnormalize = true\nn_steps = 128\nbatch_size = 256\n'
+                  'n_epochs = 5\nlearning_rate = 1e-3\npolicy_kwargs = { net_arch = [64, 64], log_std_init = -1.0 }\n'
+                  'env_kwargs = { max_episode_seconds = 1.0 }\n')
+    out = train("ppo", "heligym/Hover-v0", total_timesteps=40_960, seed=1, out_dir=str(tmp_path / "m"),
+                hyperparams=str(hp), eval_every=10**9)
+    import gymnasium as gym
+
+    trained = make_agent(str(out), gym.make("heligym/Hover-v0"))
+    untrained = PPO("MlpPolicy", gym.make("heligym/Hover-v0"), seed=1, device="cpu",
+                    policy_kwargs={"net_arch": [64, 64], "log_std_init": -1.0})
+    before = _mean_reward(lambda o: untrained.predict(o, deterministic=True)[0])
+    after = _mean_reward(lambda o: trained.act(o, {}))
+    assert after > before + 5.0, (before, after)
+
+
+@pytest.mark.slow
+def test_ppo_learns_hover_to_the_pid_criterion(tmp_path):
+    # the shipped ppo-hover recipe: 3M steps (about 7.5 min on 2 cores), then 1 m for 60 s
+    import gymnasium as gym
+
+    from agents import make_agent
+    from agents.train import train
+
+    out = train("ppo", "heligym/Hover-v0", total_timesteps=3_000_000, seed=0, out_dir=str(tmp_path / "ppo"))
+    env = gym.make("heligym/Hover-v0", max_episode_seconds=60.0,
+                   reset_noise={"position_m": 0.5, "velocity_mps": 0.3, "attitude_deg": 1.0, "rates_dps": 1.0})
+    agent = make_agent(str(out), env)
+    for seed in range(3):
+        obs, info = env.reset(seed=seed)
+        worst = 0.0
+        done = False
+        while not done:
+            obs, _, term, trunc, info = env.step(agent.act(obs, info))
+            s, t = info["state"], info["target"]
+            worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
+            done = term or trunc
+        assert trunc and not term and worst < 1.0
