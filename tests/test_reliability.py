@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,10 +21,13 @@ from heligym import conventions as cv
 from heligym.dynamics import derivative
 
 ROOT = Path(__file__).resolve().parents[1]
+# the default run keeps the property tests short; HELIGYM_HYPOTHESIS_EXAMPLES=1000 runs the long
+# profile (documented in DEVELOPERS.md)
+EXAMPLES = int(os.environ.get("HELIGYM_HYPOTHESIS_EXAMPLES", "25"))
 REASONS = {"ground_contact", "attitude_limit", "out_of_bounds", "nonfinite", "diverged"}
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     seed=st.integers(0, 2**31 - 1),
     env_id=st.sampled_from(["heligym/Hover-v0", "heligym/ForwardFlight-v0", "heligym/GustRejection-v0"]),
@@ -195,7 +199,7 @@ def test_soak_ten_million_steps():
     assert set(r["terminations"]) <= REASONS
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=max(1, EXAMPLES // 2), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(inertia=st.floats(0.8, 1.2), hub_x=st.floats(-0.2, 0.1), tail_area=st.floats(0.5, 1.5),
        kbeta=st.floats(0.7, 1.3), speed=st.sampled_from([0.0, 40.0, 100.0]))
 def test_perturbed_aircraft_trim_and_fly_finite(bo105, inertia, hub_x, tail_area, kbeta, speed):
