@@ -72,3 +72,17 @@ def assert_vector_matches_singles(env_id: str, kw: dict, n: int, seed: int, step
             assert np.array_equal(o, vo[i]) and r == vr[i] and t == vt[i] and tr == vtr[i]
             pending[i] = t or tr
     assert resets >= min_resets  # the comparison went through autoresets
+
+
+def fly_worst_position_error(env, agent, seed: int) -> tuple[float, bool, bool]:
+    """One episode of ``agent``: (largest 3-D distance to the target in m, terminated, truncated)."""
+    import numpy as np
+
+    obs, info = env.reset(seed=seed)
+    agent.reset()
+    worst, term, trunc = 0.0, False, False
+    while not (term or trunc):
+        obs, _, term, trunc, info = env.step(agent.act(obs, info))
+        s, t = info["state"], info["target"]
+        worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
+    return worst, term, trunc

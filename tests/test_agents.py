@@ -9,6 +9,8 @@ import pytest
 import heligym  # noqa: F401
 from agents import make_agent
 
+from .conftest import fly_worst_position_error
+
 KT = 1852.0 / 3600.0
 
 
@@ -48,15 +50,8 @@ def test_holds_hover_within_1m_for_60s(hover_env, name):
         pytest.importorskip("stable_baselines3")
     agent = make_agent(name, hover_env)
     for seed in range(2):
-        obs, info = hover_env.reset(seed=seed)
-        agent.reset()
-        worst = 0.0
-        for _ in range(3000):
-            obs, _, term, trunc, info = hover_env.step(agent.act(obs, info))
-            s, t = info["state"], info["target"]
-            worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
-            assert not term
-        assert trunc and worst < 1.0
+        worst, term, trunc = fly_worst_position_error(hover_env, agent, seed)
+        assert trunc and not term and worst < 1.0
 
 
 @pytest.mark.parametrize("name", ["lqr", "pid"])
@@ -130,14 +125,8 @@ def test_pretrained_gust_policy_rejects_moderate_turbulence():
     pytest.importorskip("stable_baselines3")
     env = gym.make("heligym/GustRejection-v0", max_episode_seconds=30.0)
     agent = make_agent("ppo-gust", env)
-    obs, info = env.reset(seed=0)
-    worst = 0.0
-    for _ in range(1500):
-        obs, _, term, trunc, info = env.step(agent.act(obs, info))
-        s, t = info["state"], info["target"]
-        worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
-        assert not term
-    assert trunc and worst < 3.0
+    worst, term, trunc = fly_worst_position_error(env, agent, 0)
+    assert trunc and not term and worst < 3.0
 
 
 def test_fly_records_a_video(tmp_path):

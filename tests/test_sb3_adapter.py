@@ -9,6 +9,18 @@ sb3 = pytest.importorskip("stable_baselines3")
 
 from agents.sb3_vec import HeligymSB3VecEnv  # noqa: E402
 
+from .conftest import fly_worst_position_error  # noqa: E402
+
+
+def tiny_ppo_config(tmp_path, n_envs, n_steps, batch, epochs, lr, net, log_std, seconds):
+    """A PPO hyperparameter file for short test runs on Hover-v0."""
+    hp = tmp_path / "ppo.toml"
+    hp.write_text(f'["heligym/Hover-v0"]\nn_envs = {n_envs}\nnormalize = true\nn_steps = {n_steps}\n'
+                  f'batch_size = {batch}\nn_epochs = {epochs}\nlearning_rate = {lr}\n'
+                  f'policy_kwargs = {{ net_arch = {net}, log_std_init = {log_std} }}\n'
+                  f'env_kwargs = {{ max_episode_seconds = {seconds} }}\n')
+    return hp
+
 
 def test_adapter_same_step_reset_and_terminal_observation():
     venv = HeligymSB3VecEnv("heligym/Hover-v0", num_envs=8, seed=0, max_episode_seconds=1.0)
@@ -43,10 +55,7 @@ def test_tiny_training_run_is_deterministic_and_learns(tmp_path):
     from agents import make_agent
     from agents.train import train
 
-    hp = tmp_path / "ppo.toml"
-    hp.write_text('["heligym/Hover-v0"]\nn_envs = 4\nnormalize = true\nn_steps = 64\nbatch_size = 128\n'
-                  'n_epochs = 2\nlearning_rate = 3e-4\npolicy_kwargs = { net_arch = [32, 32], log_std_init = -2.0 }\n'
-                  'env_kwargs = { max_episode_seconds = 2.0 }\n')
+    hp = tiny_ppo_config(tmp_path, 4, 64, 128, 2, "3e-4", "[32, 32]", -2.0, 2.0)
     a = train("ppo", "heligym/Hover-v0", total_timesteps=1024, seed=3, out_dir=str(tmp_path / "a"),
               hyperparams=str(hp), eval_every=10**9)
     b = train("ppo", "heligym/Hover-v0", total_timesteps=1024, seed=3, out_dir=str(tmp_path / "b"),
@@ -84,10 +93,7 @@ def test_tiny_ppo_run_learns_something(tmp_path):
     from agents import make_agent
     from agents.train import train
 
-    hp = tmp_path / "ppo.toml"
-    hp.write_text('["heligym/Hover-v0"]\nn_envs = 8\nnormalize = true\nn_steps = 128\nbatch_size = 256\n'
-                  'n_epochs = 5\nlearning_rate = 1e-3\npolicy_kwargs = { net_arch = [64, 64], log_std_init = -1.0 }\n'
-                  'env_kwargs = { max_episode_seconds = 1.0 }\n')
+    hp = tiny_ppo_config(tmp_path, 8, 128, 256, 5, "1e-3", "[64, 64]", -1.0, 1.0)
     out = train("ppo", "heligym/Hover-v0", total_timesteps=40_960, seed=1, out_dir=str(tmp_path / "m"),
                 hyperparams=str(hp), eval_every=10**9)
     import gymnasium as gym
@@ -113,12 +119,5 @@ def test_ppo_learns_hover_to_the_pid_criterion(tmp_path):
                    reset_noise={"position_m": 0.5, "velocity_mps": 0.3, "attitude_deg": 1.0, "rates_dps": 1.0})
     agent = make_agent(str(out), env)
     for seed in range(3):
-        obs, info = env.reset(seed=seed)
-        worst = 0.0
-        done = False
-        while not done:
-            obs, _, term, trunc, info = env.step(agent.act(obs, info))
-            s, t = info["state"], info["target"]
-            worst = max(worst, float(np.sqrt((s["x"] - t["x"]) ** 2 + (s["y"] - t["y"]) ** 2 + (s["z"] - t["z"]) ** 2)))
-            done = term or trunc
+        worst, term, trunc = fly_worst_position_error(env, agent, seed)
         assert trunc and not term and worst < 1.0
