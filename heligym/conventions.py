@@ -97,8 +97,6 @@ AUX_NAMES: tuple[str, ...] = (
 
 KT_TO_MPS = 1852.0 / 3600.0
 FT_TO_M = 0.3048
-LB_TO_KG = 0.45359237
-SLUGFT2_TO_KGM2 = 14.593902937 * FT_TO_M**2
 
 
 @njit(cache=True, error_model="numpy")

@@ -167,8 +167,8 @@ class TrimCache:
     def __init__(self) -> None:
         self._cache: dict[tuple, TrimResult] = {}
 
-    def get(self, ac: Aircraft, speed_kt: float, height_m: float, key_extra: tuple = ()) -> TrimResult:
-        key = (speed_kt, height_m) + key_extra
+    def get(self, ac: Aircraft, speed_kt: float, height_m: float) -> TrimResult:
+        key = (speed_kt, height_m)
         t = self._cache.get(key)
         if t is None:
             t = trim(ac, speed_kt=speed_kt, altitude_m=GROUND_ALTITUDE_M + height_m, height_agl_m=height_m)
@@ -184,7 +184,6 @@ def initial_condition(cfg: EnvConfig, cache: TrimCache, rng: np.random.Generator
     position, velocity, attitude and rates (uniform within +-range).
     """
     ac = cfg.aircraft
-    key: tuple = ()
     if randomize and (cfg.mass_range or cfg.cg_range_m):
         changes = {}
         if cfg.mass_range:
@@ -198,7 +197,7 @@ def initial_condition(cfg: EnvConfig, cache: TrimCache, rng: np.random.Generator
         ac = ac.replace(**changes)
         t = trim(ac, speed_kt=speed_kt, altitude_m=GROUND_ALTITUDE_M + cfg.height_m, height_agl_m=cfg.height_m)
     else:
-        t = cache.get(ac, speed_kt, cfg.height_m, key)
+        t = cache.get(ac, speed_kt, cfg.height_m)
     x = t.state.copy()
     x[cv.XN] = 0.0
     x[cv.YE] = 0.0

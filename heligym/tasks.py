@@ -202,12 +202,11 @@ def _env_observe(x, aux, task, action, obs, terms, reward):
         reward[i] = r
 
 
-# One source, two compilations: serial for the single env (no thread start-up per step),
-# parallel for the vector env. Without fastmath both give identical floating-point results.
+# One source, two compilations of the step: serial for the single env (no thread start-up
+# per step), parallel for the vector env. Without fastmath both give identical floating-point results.
 env_step = njit(cache=True, error_model="numpy")(_env_step)
 env_step_parallel = njit(cache=True, parallel=True, error_model="numpy")(_env_step)
 env_observe = njit(cache=True, error_model="numpy")(_env_observe)
-env_observe_parallel = njit(cache=True, parallel=True, error_model="numpy")(_env_observe)
 
 
 def make_task_row(
