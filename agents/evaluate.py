@@ -18,11 +18,12 @@ import math
 import gymnasium as gym
 import numpy as np
 
-import heligym  # noqa: F401
+import heligym  # noqa: F401  (registers the environments)
+from heligym.physics.conventions import earth_velocity
+from heligym.physics.units import KT_TO_MPS
 
 from . import make_agent
 
-KT = 1852.0 / 3600.0
 HOVER_RADIUS_M = 1.0
 GUST_RADIUS_M = 3.0
 SPEED_TOL_KT = 2.0
@@ -35,7 +36,7 @@ def run_episode(env, agent, seed: int) -> dict:
     trim_a = np.asarray(info["trim_action"], dtype=float)
     trim = info["trim"]
     forward = info["target"]["speed_mps"] > 0
-    gusty = env.unwrapped.config.wind is not None
+    gusty = env.unwrapped.wind_config is not None
     pos2 = vel2 = att2 = ctl2 = 0.0
     max_pos = max_dv = max_dz = 0.0
     ret, n, term, reason = 0.0, 0, False, ""
@@ -49,7 +50,7 @@ def run_episode(env, agent, seed: int) -> dict:
         cross = -sn * dn + c * de
         e_pos = math.sqrt(cross * cross + dz * dz + (0.0 if forward else (c * dn + sn * de) ** 2))
         v_body = np.array([s["u"], s["v"], s["w"]])
-        v_ned = heligym.conventions.dcm(s["phi"], s["theta"], s["psi"]).T @ v_body
+        v_ned = earth_velocity((s["phi"], s["theta"], s["psi"]), v_body)
         dv = v_ned - np.array([c * t["speed_mps"], sn * t["speed_mps"], 0.0])
         dpsi = math.atan2(math.sin(s["psi"] - t["psi"]), math.cos(s["psi"] - t["psi"]))
         datt = math.sqrt((s["phi"] - trim.roll) ** 2 + (s["theta"] - trim.pitch) ** 2 + dpsi**2)
@@ -58,7 +59,7 @@ def run_episode(env, agent, seed: int) -> dict:
         att2 += datt**2
         ctl2 += float(np.sum((np.asarray(a, dtype=float) - trim_a) ** 2))
         max_pos = max(max_pos, e_pos)
-        max_dv = max(max_dv, abs(s["airspeed"] - t["speed_mps"]) / KT)
+        max_dv = max(max_dv, abs(s["airspeed"] - t["speed_mps"]) / KT_TO_MPS)
         max_dz = max(max_dz, abs(dz))
         ret += r
         n += 1

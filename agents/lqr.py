@@ -18,10 +18,9 @@ import numpy as np
 from scipy.linalg import expm, solve_discrete_are
 
 import heligym
-from heligym import conventions as cv
-from heligym import tasks as tk
+from heligym.physics import conventions as cv
+from heligym.physics.units import KT_TO_MPS
 
-KT = cv.KT_TO_MPS
 # Bryson weights: the largest acceptable excursion of each quantity
 SCALES = {
     "vel": 1.0, "rate": 0.3, "att": 0.05, "heading": 0.05, "pos": 1.0,
@@ -42,26 +41,19 @@ class GainPoint:
     r: np.ndarray
 
 
-def _task_of(env):
-    base = env.unwrapped if hasattr(env, "unwrapped") else env
-    return base
-
-
 class LQRAgent:
     """``LQRAgent(env)``; ``act(obs, info) -> action`` (float32 sticks), ``reset()``."""
 
     def __init__(self, env, speeds_kt: tuple[float, ...] | None = None, scales: dict | None = None) -> None:
-        base = _task_of(env)
-        self.config = base.config
-        self.kind = base.kind
-        self.dt = 1.0 / self.config.control_hz
+        base = env.unwrapped if hasattr(env, "unwrapped") else env  # heligym.envs.EnvInterface
+        self.aircraft = base.aircraft
+        self.height_m = base.height_m
+        self.controls = base.controls
+        self.dt = 1.0 / base.control_hz
         self.scales = dict(SCALES, **(scales or {}))
-        self.hover = self.kind == tk.KIND_HOVER
+        self.hover = base.speed_kt == 0.0  # the env's reset trim: hover or level flight
         if speeds_kt is None:
             speeds_kt = (0.0,) if self.hover else tuple(float(v) for v in np.arange(20.0, 141.0, 20.0))
-        self.ranges = self.config.aircraft.control_ranges
-        self.mid = self.ranges.mean(axis=1)
-        self.half = 0.5 * (self.ranges[:, 1] - self.ranges[:, 0])
         self.points = [self._design(v) for v in speeds_kt]
         self._integ: np.ndarray | None = None
 
@@ -76,8 +68,7 @@ class LQRAgent:
         return keep
 
     def _design(self, speed_kt: float) -> GainPoint:
-        cfg = self.config
-        t = heligym.trim(cfg.aircraft, speed_kt=speed_kt, altitude_m=cfg.height_m, height_agl_m=cfg.height_m)
+        t = heligym.trim(self.aircraft, speed_kt=speed_kt, altitude_m=self.height_m, height_agl_m=self.height_m)
         a12, b12 = heligym.linearize_full(t)
         keep = self._tracked()
         a = a12[np.ix_(keep, keep)]
@@ -151,7 +142,7 @@ class LQRAgent:
         if self.hover:
             k, x_trim, u_trim = self._interp(np.zeros(n))
         else:
-            k, x_trim, u_trim = self._interp(tget("speed_mps") / KT)
+            k, x_trim, u_trim = self._interp(tget("speed_mps") / KT_TO_MPS)
         psi_t = tget("psi")
         dx = x - x_trim
         dx[:, cv.PSI] = np.arctan2(np.sin(x[:, cv.PSI] - psi_t), np.cos(x[:, cv.PSI] - psi_t))
@@ -172,6 +163,5 @@ class LQRAgent:
         z = np.concatenate([e, self._integ], axis=1)
         du = -np.einsum("nij,nj->ni", k, z)
         self._integ = self._integ + outs * self.dt
-        a = (u_trim + du - self.mid) / self.half
-        a = np.clip(a, -1.0, 1.0).astype(np.float32)
+        a = np.clip(self.controls.to_sticks(u_trim + du), -1.0, 1.0).astype(np.float32)
         return a[0] if single else a

@@ -18,8 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from heligym import conventions as cv
-from heligym import tasks as tk
+from heligym.physics import conventions as cv
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -61,14 +60,10 @@ class PIDAgent:
     """``PIDAgent(env, gains=None)``: ``act(obs, info)``, ``reset()``; gains file per aircraft."""
 
     def __init__(self, env, gains: str | None = None) -> None:
-        base = env.unwrapped if hasattr(env, "unwrapped") else env
-        self.config = base.config
-        self.hover = base.kind == tk.KIND_HOVER
-        self.dt = 1.0 / self.config.control_hz
-        self.speeds, self.gains = load_gains(gains or self.config.aircraft.name)
-        rng = self.config.aircraft.control_ranges
-        self.mid = rng.mean(axis=1)
-        self.half = 0.5 * (rng[:, 1] - rng[:, 0])
+        base = env.unwrapped if hasattr(env, "unwrapped") else env  # heligym.envs.EnvInterface
+        self.dt = 1.0 / base.control_hz
+        self.speeds, self.gains = load_gains(gains or base.aircraft.name)
+        self.half = base.controls.half  # rad per unit stick
         self._state: dict | None = None
 
     def reset(self) -> None:
@@ -99,16 +94,12 @@ class PIDAgent:
         e_fwd, e_right = c * dn + sn * de, -sn * dn + c * de
         # ground velocity in the heading frame (from body velocities and attitude)
         x = np.stack([f(st, k) for k in ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")], axis=1)
-        vel = np.empty((n, 3))
-        for i in range(n):
-            m = cv.dcm(x[i, 6], x[i, 7], x[i, 8])
-            vel[i] = m.T @ x[i, :3]
+        vel = cv.earth_velocity(x[:, 6:9], x[:, :3])
         v_fwd, v_right, v_down = c * vel[:, 0] + sn * vel[:, 1], -sn * vel[:, 0] + c * vel[:, 1], vel[:, 2]
         lim = g["max_vel_cmd_mps"]
-        if self.hover:
-            vcmd_fwd = np.clip(-g["pos_to_vel"] * e_fwd, -lim, lim)
-        else:
-            vcmd_fwd = f(tg, "speed_mps")
+        # a target airspeed of zero is a hover: hold the along-track position too
+        speed_t = f(tg, "speed_mps")
+        vcmd_fwd = np.where(speed_t == 0.0, np.clip(-g["pos_to_vel"] * e_fwd, -lim, lim), speed_t)
         vcmd_right = np.clip(-g["pos_to_vel"] * e_right, -lim, lim)
         ev = np.stack([vcmd_fwd - v_fwd, vcmd_right - v_right], axis=1)
         il = g["integral_limit"][:, None]

@@ -1,33 +1,30 @@
-"""heligym: helicopter flight dynamics (Bo105, UH-60A) with trim and linearization.
+"""heligym: helicopter flight dynamics (Bo105, UH-60A) with trim, linearization and Gymnasium envs.
 
 Not the older, unrelated ``heli-gym`` project, which also imports as ``heligym``.
+
+Layers (each imports only downward, see ``docs/architecture.md``): ``heligym.physics`` ->
+``heligym.wind`` -> ``heligym.analysis`` -> ``heligym.envs`` -> ``heligym.cli``.
 """
 
 from __future__ import annotations
 
-from .aircraft import Aircraft, AircraftError, load_aircraft, pack_params
-from .linearize import LinearModel, linearize, linearize_full
-from .trim import TrimError, TrimResult, trim, trim_sweep
+from importlib import metadata as _metadata
 
-__version__ = "0.1.0"
+from . import _compat
+from .analysis.linearize import LinearModel, linearize, linearize_full
+from .analysis.trim import TrimError, TrimResult, trim, trim_sweep
+from .physics.aircraft import Aircraft, AircraftError, load_aircraft, pack_params
 
+try:
+    __version__ = _metadata.version("heligym")
+except _metadata.PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0+unknown"
 
-def _register() -> None:
-    import gymnasium
+_compat.install()
 
-    for name, cls in (("Hover-v0", "HoverEnv"), ("ForwardFlight-v0", "ForwardFlightEnv"),
-                      ("GustRejection-v0", "GustRejectionEnv")):
-        env_id = f"heligym/{name}"
-        if env_id not in gymnasium.registry:
-            gymnasium.register(
-                id=env_id,
-                entry_point=f"heligym.envs:{cls}",
-                vector_entry_point=f"heligym.vector:{cls.replace('Env', 'VectorEnv')}",
-                disable_env_checker=False,
-            )
+from .envs.registration import register_envs  # noqa: E402  (after the compat aliases)
 
-
-_register()
+register_envs()
 
 __all__ = [
     "Aircraft",
@@ -35,6 +32,7 @@ __all__ = [
     "LinearModel",
     "TrimError",
     "TrimResult",
+    "__version__",
     "load_aircraft",
     "linearize",
     "linearize_full",

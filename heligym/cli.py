@@ -22,10 +22,10 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .aircraft import BUNDLED, AircraftError, load_aircraft
-from .gust import MC_COLUMNS, SUMMARY_COLUMNS, gust_response, monte_carlo, monte_carlo_rows
-from .linearize import LinearModel, linearize
-from .trim import TrimError, TrimResult, trim, trim_sweep
+from .physics.aircraft import BUNDLED, AircraftError, load_aircraft
+from .analysis.gust import MC_COLUMNS, SUMMARY_COLUMNS, gust_response, monte_carlo, monte_carlo_rows
+from .analysis.linearize import LinearModel, linearize
+from .analysis.trim import TrimError, TrimResult, trim, trim_sweep
 
 # Columns of the printed trim table (keys of TrimResult.summary(); units in the names).
 TRIM_COLUMNS = (

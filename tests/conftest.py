@@ -54,7 +54,7 @@ def assert_vector_matches_singles(env_id: str, kw: dict, n: int, seed: int, step
         o, _ = e.reset(seed=seed + i)
         assert np.array_equal(o, obs[i])
     rng = np.random.default_rng(seed)
-    trim_a = singles[0]._task[0, 8:12].astype(np.float32)
+    trim_a = singles[0].sim.trim_actions[0].copy()
     pending = [False] * n
     resets = 0
     for k in range(steps):

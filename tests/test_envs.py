@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import heligym  # noqa: F401  (registers the environments)
-from heligym.tasks import OBS_NAMES
+from heligym.envs.tracking import OBS_NAMES
 
 from .conftest import assert_vector_matches_singles
 
@@ -75,7 +75,7 @@ def test_info_keys_and_reward_terms_sum():
         assert k in info["state"] and isinstance(info["state"][k], float)
     assert isinstance(info["trim"], heligym.TrimResult)
     rng = np.random.default_rng(0)
-    w = env.unwrapped._task[0, 17:22]
+    w = np.array(env.unwrapped.task_options["reward_weights"])
     for _ in range(20):
         _, r, _, _, info = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
         terms = np.array(list(info["reward_terms"].values()))

@@ -62,12 +62,12 @@ def test_random_actions_give_finite_bounded_steps_or_a_reason(seed, env_id, nois
 def test_diverging_state_ends_the_episode_with_a_reason():
     env = gym.make("heligym/Hover-v0").unwrapped
     env.reset(seed=0)
-    env._core.x[0, cv.U] = 400.0  # beyond any helicopter's speed: the kernel reports divergence
+    env.sim.x[0, cv.U] = 400.0  # beyond any helicopter's speed: the kernel reports divergence
     obs, r, term, trunc, info = env.step(np.zeros(4, np.float32))
     assert term and info["termination_reason"] == "diverged"
     assert np.all(np.isfinite(obs)) and 0.0 <= r <= 1.0
     env.reset(seed=0)
-    env._core.x[0, cv.W] = np.nan  # a non-finite state injected from outside
+    env.sim.x[0, cv.W] = np.nan  # a non-finite state injected from outside
     obs, r, term, trunc, info = env.step(np.zeros(4, np.float32))
     assert term and info["termination_reason"] == "nonfinite"
     assert np.all(np.isfinite(obs))
@@ -216,7 +216,7 @@ def test_perturbed_aircraft_trim_and_fly_finite(bo105, inertia, hub_x, tail_area
     env = gym.make(env_id, aircraft=ac, max_episode_seconds=1.0, **({} if speed == 0 else {"speed_kt": speed}))
     obs, info = env.reset(seed=0)
     for _ in range(50):
-        obs, r, term, trunc, info = env.step(env.unwrapped._core.trim_actions[0])
+        obs, r, term, trunc, info = env.step(env.unwrapped.sim.trim_actions[0])
         assert np.all(np.isfinite(obs)) and 0 <= r <= 1
         if term or trunc:
             break

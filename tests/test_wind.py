@@ -628,7 +628,7 @@ def test_gust_rejection_info_wind_is_finite_changes_and_has_gusts():
     counts = []
     for seed in range(6):
         _, info = env.reset(seed=seed)
-        g = env.unwrapped._field.gusts[0]
+        g = env.unwrapped.sim.field.gusts[0]
         live = g[g[:, 0] >= 0]
         counts.append(len(live))
         assert np.all(live[:, 0] == 0)  # 1-cosine

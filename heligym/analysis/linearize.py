@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import conventions as cv
-from .aircraft import Aircraft, load_aircraft
-from .dynamics import derivative
+from ..physics import conventions as cv
+from ..physics.aircraft import Aircraft, load_aircraft
+from ..physics.dynamics import derivative
 from .trim import TrimResult
 
 LIN_STATE_NAMES = ("u", "w", "q", "theta", "v", "p", "phi", "r")

@@ -71,11 +71,6 @@ STATUS_DIVERGED = 2
 STATE_NAMES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x", "y", "z")
 STATE_UNITS: tuple[str, ...] = ("m/s",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("m",) * 3
 CONTROL_NAMES: tuple[str, ...] = ("theta0", "theta1s", "theta1c", "theta0T")
-WIND_NAMES: tuple[str, ...] = (
-    "wind_n", "wind_e", "wind_d", "wind_p", "wind_q", "wind_r",
-    "hub_wind_n", "hub_wind_e", "hub_wind_d", "tail_wind_n", "tail_wind_e", "tail_wind_d",
-    "emp_wind_n", "emp_wind_e", "emp_wind_d",
-)
 AUX_NAMES: tuple[str, ...] = (
     "thrust",
     "power_main_rotor",
@@ -95,8 +90,7 @@ AUX_NAMES: tuple[str, ...] = (
     "rho",
 )
 
-KT_TO_MPS = 1852.0 / 3600.0
-FT_TO_M = 0.3048
+from .units import FT_TO_M, KT_TO_MPS  # noqa: E402, F401  (re-exported: cv.KT_TO_MPS)
 
 
 @njit(cache=True, error_model="numpy")
@@ -127,3 +121,30 @@ def uniform_wind(wind_ned, rates=(0.0, 0.0, 0.0)) -> np.ndarray:
 def dcm(phi: float, theta: float, psi: float) -> np.ndarray:
     """C_be as a (3, 3) array (v_body = C_be @ v_earth)."""
     return np.array(body_from_earth(phi, theta, psi)).reshape(3, 3)
+
+
+@njit(cache=True, error_model="numpy")
+def earth_from_body(phi: float, theta: float, psi: float, u: float, v: float, w: float):
+    """(n, e, d) = C_be^T (u, v, w): a body-axis vector in NED earth axes (3-2-1 angles)."""
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = body_from_earth(phi, theta, psi)
+    return c00 * u + c10 * v + c20 * w, c01 * u + c11 * v + c21 * w, c02 * u + c12 * v + c22 * w
+
+
+@njit(cache=True, error_model="numpy")
+def _earth_from_body_rows(euler, body, out):
+    for i in range(euler.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = earth_from_body(euler[i, 0], euler[i, 1], euler[i, 2],
+                                                          body[i, 0], body[i, 1], body[i, 2])
+
+
+def earth_velocity(euler, v_body) -> np.ndarray:
+    """NED velocity (..., 3) from Euler angles (..., 3) (phi, theta, psi) and body velocity
+    (..., 3); the array form of ``earth_from_body`` (same arithmetic)."""
+    e = np.ascontiguousarray(euler, dtype=float)
+    b = np.ascontiguousarray(v_body, dtype=float)
+    shape = np.broadcast_shapes(e.shape, b.shape)
+    e2 = np.ascontiguousarray(np.broadcast_to(e, shape)).reshape(-1, 3)
+    b2 = np.ascontiguousarray(np.broadcast_to(b, shape)).reshape(-1, 3)
+    out = np.empty_like(b2)
+    _earth_from_body_rows(e2, b2, out)
+    return out.reshape(shape)

@@ -1,20 +1,18 @@
-"""6-DOF rigid-body dynamics and the fixed-step RK4 kernels (single aircraft and batch).
+"""6-DOF rigid-body dynamics: the state derivative of the whole aircraft, and the state check.
 
-State, control, wind and output layouts are in ``heligym.conventions``; parameters in
-``heligym.params``. One implementation serves a single aircraft and a batch: ``step_batch`` is
-a ``prange`` loop that calls ``step`` on each row, so a row of a batch equals the single run
-bit for bit.
+State, control, wind and output layouts are in ``heligym.physics.conventions``; parameters in
+``heligym.physics.parameters``. The RK4 integrator is ``heligym.physics.integrator``; its
+kernels are also importable from here (``heligym.dynamics.step``, the README's path).
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from . import conventions as cv
-from . import params as ip
+from . import parameters as ip
 from .airframe import fin_loads, fuselage_loads, tailplane_loads
 from .atmosphere import isa
 from .rotor import main_rotor_loads, tail_rotor_loads
@@ -188,90 +186,15 @@ def check_state(x) -> int:
     return cv.STATUS_OK
 
 
-# scratch rows used by one RK4 step: k1..k4, the trial state, and an output buffer
-N_WORK = 6
-WORK_WIDTH = max(cv.N_STATE, cv.N_AUX)
+
+_INTEGRATOR_NAMES = ("N_WORK", "WORK_WIDTH", "simulate", "step", "step_batch", "step_into")
 
 
-@njit(cache=True, error_model="numpy")
-def step_into(x, u, wind, prm, dt, n_sub, x_out, aux, work) -> int:
-    """``step`` with caller-provided scratch ``work`` (N_WORK, WORK_WIDTH): no allocation.
+def __getattr__(name: str):
+    """The integrator's kernels under this module too (``heligym.dynamics.step``, the README's
+    path); looked up lazily because the integrator itself imports this module."""
+    if name in _INTEGRATOR_NAMES:
+        from . import integrator
 
-    The batch kernels give each row its own scratch, so parallel rows never touch the
-    allocator; the arithmetic is exactly ``step``'s.
-    """
-    n = cv.N_STATE
-    k1 = work[0, :n]
-    k2 = work[1, :n]
-    k3 = work[2, :n]
-    k4 = work[3, :n]
-    xt = work[4, :n]
-    want_aux = aux.shape[0] > 0
-    if not want_aux:
-        aux = work[5, : cv.N_AUX]
-    for i in range(n):
-        x_out[i] = x[i]
-    for _ in range(n_sub):
-        derivative(x_out, u, wind, prm, k1, aux)
-        for i in range(n):
-            xt[i] = x_out[i] + 0.5 * dt * k1[i]
-        derivative(xt, u, wind, prm, k2, aux)
-        for i in range(n):
-            xt[i] = x_out[i] + 0.5 * dt * k2[i]
-        derivative(xt, u, wind, prm, k3, aux)
-        for i in range(n):
-            xt[i] = x_out[i] + dt * k3[i]
-        derivative(xt, u, wind, prm, k4, aux)
-        for i in range(n):
-            xt[i] = x_out[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        status = check_state(xt)
-        if status != cv.STATUS_OK:
-            derivative(x_out, u, wind, prm, k1, aux)
-            return status
-        for i in range(n):
-            x_out[i] = xt[i]
-    if want_aux:
-        derivative(x_out, u, wind, prm, k1, aux)
-    return cv.STATUS_OK
-
-
-@njit(cache=True, error_model="numpy")
-def step(x, u, wind, prm, dt, n_sub, x_out, aux) -> int:
-    """Advance ``x`` by ``n_sub`` classical RK4 steps of ``dt`` s with held controls and wind.
-
-    Writes the new state to ``x_out`` and the outputs at the new state to ``aux`` (pass an
-    empty array to skip that extra evaluation); returns a status code
-    (``conventions.STATUS_*``). On a non-OK status the integration stops and
-    ``x_out`` holds the last good state, so a diverged state is never returned.
-    """
-    work = np.empty((N_WORK, WORK_WIDTH))
-    return step_into(x, u, wind, prm, dt, n_sub, x_out, aux, work)
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def step_batch(x, u, wind, prm, dt, n_sub, x_out, aux, status):
-    """Batched ``step`` over rows: x (N,12), u (N,4), wind (N,6), prm (N,P) -> x_out, aux, status.
-
-    ``aux`` is (N, N_AUX), or (N, 0) to skip the outputs (one derivative evaluation fewer).
-    Each row runs exactly the code of ``step``, so a row equals its single-aircraft run.
-    """
-    work = np.empty((x.shape[0], N_WORK, WORK_WIDTH))
-    for i in prange(x.shape[0]):
-        status[i] = step_into(x[i], u[i], wind[i], prm[i], dt, n_sub, x_out[i], aux[i], work[i])
-
-
-@njit(cache=True, error_model="numpy")
-def simulate(x0, u, wind, prm, dt, n_steps, out):
-    """Fly ``n_steps`` RK4 steps with held inputs; ``out`` (n_steps+1, 12) gets the history.
-
-    Returns the number of steps completed (fewer than ``n_steps`` if the state diverged).
-    """
-    aux = np.empty(0)
-    work = np.empty((N_WORK, WORK_WIDTH))
-    for i in range(cv.N_STATE):
-        out[0, i] = x0[i]
-    for k in range(n_steps):
-        s = step_into(out[k], u, wind, prm, dt, 1, out[k + 1], aux, work)
-        if s != cv.STATUS_OK:
-            return k
-    return n_steps
+        return getattr(integrator, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -10,7 +10,7 @@ import math
 
 from numba import njit
 
-from . import params as ip
+from . import parameters as ip
 
 
 @njit(cache=True, error_model="numpy")

@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import root
 
-from . import conventions as cv
-from .aircraft import Aircraft, load_aircraft, pack_params
-from .atmosphere import check_altitude
-from .dynamics import derivative
+from ..physics import conventions as cv
+from ..physics.aircraft import Aircraft, load_aircraft, pack_params
+from ..physics.atmosphere import check_altitude
+from ..physics.dynamics import derivative
 
 RESIDUAL_TOL = 1e-6  # converged if the largest body acceleration is below this (m/s^2, rad/s^2)
 

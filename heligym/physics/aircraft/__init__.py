@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import params as ip
+from .. import parameters as ip
 from ..atmosphere import G0, RHO0
 
 if sys.version_info >= (3, 11):

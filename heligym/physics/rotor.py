@@ -26,7 +26,7 @@ import math
 
 from numba import njit
 
-from . import params as ip
+from . import parameters as ip
 from ._rotor_bet import flap_system, hub_coefficients, thrust_coefficient
 
 # Leishman, Principles of Helicopter Aerodynamics, 2nd ed. (2006), eq. 2.165: empirical induced

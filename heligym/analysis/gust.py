@@ -28,13 +28,13 @@ from typing import Any
 
 import numpy as np
 
-from . import conventions as cv
-from . import params as ip
-from .aircraft import Aircraft, load_aircraft
-from .dynamics import derivative, step
+from ..physics import conventions as cv
+from ..physics import parameters as ip
+from ..physics.aircraft import Aircraft, load_aircraft
+from ..physics.dynamics import derivative, step
 from .linearize import LIN_STATE_INDEX, LIN_STATE_NAMES, LinearModel, linearize
 from .trim import TrimResult, trim
-from .wind import DIRECTIONS, V_FLOOR_MPS, Gust, WindConfig, make_field, parse_gust
+from ..wind import DIRECTIONS, V_FLOOR_MPS, Gust, WindConfig, make_field, parse_gust
 
 DEFAULT_GUST: Mapping[str, Any] = {"shape": "1-cosine", "amplitude_mps": 1.0, "direction": "up",
                                    "length_m": 40.0, "start_s": 0.5}

@@ -1,0 +1,179 @@
+"""Validated environment settings: aircraft + task + wind + episode options.
+
+``make_config(task, **keywords)`` checks every keyword of the env constructors (errors name the
+field and the value) and returns a frozen ``EnvConfig`` shared by the single and vector env.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..physics.aircraft import Aircraft, load_aircraft
+from ..wind import WindConfig, parse_wind
+from .task import Task
+
+NOISE_KEYS = ("position_m", "velocity_mps", "attitude_deg", "rates_dps")
+RESET_OPTION_KEYS = ("speed_kt", "randomize")
+DEFAULT_HEIGHT_M = {"hover": 20.0, "forward": 100.0}  # when a task leaves height_m to the speed
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Validated environment settings shared by the single and the vector env."""
+
+    aircraft: Aircraft
+    task: Task
+    speed_kt: float
+    height_m: float
+    control_hz: int
+    physics_hz: int
+    max_steps: int
+    reset_noise: Mapping[str, float] = field(default_factory=dict)
+    mass_range: tuple[float, float] | None = None
+    cg_range_m: tuple[float, float] | None = None
+    wind: WindConfig | None = None
+    task_options: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.physics_hz
+
+    @property
+    def n_sub(self) -> int:
+        return self.physics_hz // self.control_hz
+
+    @property
+    def randomized(self) -> bool:
+        """Whether resets draw from the generator by default."""
+        return bool(self.reset_noise or self.mass_range or self.cg_range_m)
+
+
+def positive_int(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}={value!r} must be an integer")
+    if value <= 0:
+        raise ValueError(f"{name}={value!r} must be positive")
+    return int(value)
+
+
+def finite(name: str, value: Any, positive: bool = False, nonneg: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise TypeError(f"{name}={value!r} must be a number")
+    v = float(value)
+    if not math.isfinite(v) or (positive and v <= 0) or (nonneg and v < 0):
+        cond = "positive" if positive else "non-negative" if nonneg else "finite"
+        raise ValueError(f"{name}={value!r} must be finite and {cond}")
+    return v
+
+
+def _range(name: str, rng: Any) -> tuple[float, float] | None:
+    if rng is None:
+        return None
+    if len(rng) != 2 or not float(rng[0]) <= float(rng[1]):
+        raise ValueError(f"{name}={rng!r} must be (low, high) with low <= high")
+    return float(rng[0]), float(rng[1])
+
+
+_UNSET: Any = object()
+
+
+def make_config(
+    task: Task,
+    aircraft: "str | Aircraft" = "bo105",
+    speed_kt: float = _UNSET,
+    height_m: float | None = _UNSET,
+    control_hz: int = 50,
+    physics_hz: int = 100,
+    max_episode_seconds: float = 30.0,
+    wind: Any = _UNSET,
+    reset_noise: dict | None = None,
+    mass_range: tuple[float, float] | None = None,
+    cg_range_m: tuple[float, float] | None = None,
+    **task_options: Any,
+) -> EnvConfig:
+    """Validate the constructor keywords of an env running ``task``.
+
+    Keywords left out take the task's ``env_defaults`` (then: ``speed_kt`` 0, ``height_m`` 20 m
+    in hover and 100 m in forward flight, calm air). Other keywords are the task's options.
+    """
+    d = task.env_defaults
+    if speed_kt is not _UNSET and task.fixed_speed_kt is not None:
+        raise ValueError(f"speed_kt is not a {task.env_name or task.name} keyword (it flies at "
+                         f"{task.fixed_speed_kt:g} kt); use ForwardFlight-v0")
+    if speed_kt is _UNSET:
+        speed_kt = task.fixed_speed_kt if task.fixed_speed_kt is not None else d.get("speed_kt", 0.0)
+    speed = finite("speed_kt", speed_kt, nonneg=True)
+    if height_m is _UNSET:
+        height_m = d.get("height_m")
+    if height_m is None:
+        height_m = DEFAULT_HEIGHT_M["forward" if speed > 0 else "hover"]
+    if wind is _UNSET or (isinstance(wind, str) and wind == "default"):
+        wind = d.get("wind")
+    ac = load_aircraft(aircraft)
+    chz = positive_int("control_hz", control_hz)
+    phz = positive_int("physics_hz", physics_hz)
+    if phz % chz != 0:
+        raise ValueError(f"physics_hz={phz} must be an integer multiple of control_hz={chz}")
+    secs = finite("max_episode_seconds", max_episode_seconds, positive=True)
+    wind_cfg = parse_wind(wind)
+    if wind_cfg is not None and wind_cfg.is_calm:
+        wind_cfg = None
+    noise = dict(reset_noise or {})
+    for k, v in noise.items():
+        if k not in NOISE_KEYS:
+            raise ValueError(f"reset_noise key {k!r} is unknown; expected one of {NOISE_KEYS}")
+        finite(f"reset_noise[{k!r}]", v, nonneg=True)
+    mass = _range("mass_range", mass_range)
+    if mass is not None and mass[0] <= 0:
+        raise ValueError(f"mass_range={mass_range!r}: masses are fractions of the nominal, > 0")
+    for k in task_options:
+        if k not in task.options:
+            raise TypeError(f"{k!r} is not a keyword of the {task.name!r} task env; task options: "
+                            f"{tuple(task.options)}")
+    return EnvConfig(
+        aircraft=ac, task=task, speed_kt=speed, height_m=finite("height_m", height_m, positive=True),
+        control_hz=chz, physics_hz=phz, max_steps=max(1, int(round(secs * chz))),
+        reset_noise=noise, mass_range=mass, cg_range_m=_range("cg_range_m", cg_range_m),
+        wind=wind_cfg, task_options=task.parse_options(task_options),
+    )
+
+
+def check_reset_options(cfg: EnvConfig, options: dict | None) -> tuple[float, bool]:
+    """(speed_kt, randomize) from reset options; unknown keys or bad values raise."""
+    if options is None:
+        return cfg.speed_kt, cfg.randomized
+    if not isinstance(options, dict):
+        raise TypeError(f"options={options!r} must be a dict")
+    for k in options:
+        if k not in RESET_OPTION_KEYS:
+            raise ValueError(f"reset option {k!r} is unknown; expected one of {RESET_OPTION_KEYS}")
+    speed = cfg.speed_kt
+    if "speed_kt" in options:
+        if cfg.task.fixed_speed_kt is not None:
+            raise ValueError(f"reset option 'speed_kt' is for ForwardFlight-v0; the {cfg.task.name!r} task "
+                             f"flies at {cfg.task.fixed_speed_kt:g} kt")
+        speed = finite("options['speed_kt']", options["speed_kt"], nonneg=True)
+    randomize = options.get("randomize", cfg.randomized)
+    if not isinstance(randomize, (bool, np.bool_)):
+        raise TypeError(f"options['randomize']={randomize!r} must be a bool")
+    return speed, bool(randomize)
+
+
+def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """float64 copy of ``action`` clipped to [-1, 1]; ValueError naming a NaN/inf element."""
+    try:
+        a = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"action={action!r} cannot be converted to float: {exc}") from exc
+    if a.shape != shape:
+        raise ValueError(f"action has shape {a.shape}, expected {shape}")
+    if not np.all(np.isfinite(a)):
+        idx = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
+        where = idx[0] if len(idx) == 1 else idx
+        raise ValueError(f"action[{where}]={a[idx]} is not finite")
+    return np.clip(a, -1.0, 1.0)

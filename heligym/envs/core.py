@@ -1,0 +1,211 @@
+"""The simulation of N environment rows that the single and the vector env both run.
+
+``SimCore`` holds the arrays (state, outputs, parameters, wind, task rows, observation,
+reward), resets a row to its trimmed initial condition and steps all rows with the task's one
+compiled kernel (``heligym.envs.kernel``); ``core_info`` builds ``info`` for one row (floats)
+or for all rows (arrays), the same code for both envs.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..analysis.trim import TrimResult, trim
+from ..physics import conventions as cv
+from ..physics.aircraft import Aircraft, pack_params
+from ..physics.dynamics import derivative
+from ..wind import WindField, make_field
+from .config import EnvConfig, check_reset_options
+from .controls import N_CTRL_ROW, ControlMapping
+from .kernel import PHYSICS_REASONS
+from .task import EpisodeStart
+
+GROUND_ALTITUDE_M = 0.0
+STATE_INFO_NAMES = ("x", "y", "z", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
+_STATE_INFO_INDEX = [cv.XN, cv.YE, cv.ZD, cv.U, cv.V, cv.W, cv.P, cv.Q, cv.R, cv.PHI, cv.THETA, cv.PSI]
+# rotor and flight outputs in info["state"] (SI units, rad), from conventions.AUX_NAMES
+OUTPUT_INFO_NAMES = cv.AUX_NAMES
+WIND_INFO = (("n", cv.WIND_HUB), ("e", cv.WIND_HUB + 1), ("d", cv.WIND_HUB + 2),
+             ("p", cv.WIND_P), ("q", cv.WIND_Q), ("r", cv.WIND_R))
+
+
+class TrimCache:
+    """Trims by condition, so repeated resets never solve the same trim twice."""
+
+    def __init__(self) -> None:
+        self._cache: dict[tuple, TrimResult] = {}
+
+    def get(self, ac: Aircraft, speed_kt: float, height_m: float) -> TrimResult:
+        key = (speed_kt, height_m)
+        t = self._cache.get(key)
+        if t is None:
+            t = trim_at_height(ac, speed_kt, height_m)
+            self._cache[key] = t
+        return t
+
+
+def trim_at_height(ac: Aircraft, speed_kt: float, height_m: float) -> TrimResult:
+    """The still-air level-flight trim ``height_m`` above the env's ground."""
+    return trim(ac, speed_kt=speed_kt, altitude_m=GROUND_ALTITUDE_M + height_m, height_agl_m=height_m)
+
+
+def initial_condition(cfg: EnvConfig, cache: TrimCache, rng: np.random.Generator, speed_kt: float,
+                      randomize: bool):
+    """Reset state, parameters, task row, trim and trim sticks of one row.
+
+    Draws from ``rng`` in a fixed order only when ``randomize``: mass, c.g., then the noise on
+    position, velocity, attitude and rates (uniform within +-range). The task builds its row
+    from the trimmed state before the noise.
+    """
+    ac = cfg.aircraft
+    if randomize and (cfg.mass_range or cfg.cg_range_m):
+        changes = {}
+        if cfg.mass_range:
+            changes["mass.mass_kg"] = ac.mass_kg * float(rng.uniform(*cfg.mass_range))
+        if cfg.cg_range_m:
+            dx = float(rng.uniform(*cfg.cg_range_m))
+            hub = list(ac["main_rotor"]["hub_position_m"])
+            hub[0] -= dx  # c.g. moved forward by dx: the hub moves aft relative to it
+            changes["main_rotor.hub_position_m"] = hub
+        ac = ac.replace(**changes)
+        t = trim_at_height(ac, speed_kt, cfg.height_m)
+    else:
+        t = cache.get(ac, speed_kt, cfg.height_m)
+    x = t.state.copy()
+    x[cv.XN] = 0.0
+    x[cv.YE] = 0.0
+    trim_action = ControlMapping.from_aircraft(ac).to_sticks(t.control_vector).astype(np.float32)
+    row = cfg.task.make_row(EpisodeStart(t, x.copy(), trim_action.copy(), speed_kt, cfg.task_options))
+    if randomize and cfg.reset_noise:
+        n = cfg.reset_noise
+        x[cv.XN:cv.ZD + 1] += rng.uniform(-1, 1, 3) * n.get("position_m", 0.0)
+        x[cv.U:cv.W + 1] += rng.uniform(-1, 1, 3) * n.get("velocity_mps", 0.0)
+        x[cv.PHI:cv.PSI + 1] += rng.uniform(-1, 1, 3) * math.radians(n.get("attitude_deg", 0.0))
+        x[cv.P:cv.R + 1] += rng.uniform(-1, 1, 3) * math.radians(n.get("rates_dps", 0.0))
+    return x, t.params, row, t, trim_action
+
+
+def make_wind_field(cfg: EnvConfig, n: int) -> WindField | None:
+    """The wind field for ``n`` rows of this configuration (None in calm air)."""
+    if cfg.wind is None:
+        return None
+    return make_field(cfg.wind, n, 1.0 / cfg.control_hz, pack_params(cfg.aircraft))
+
+
+class SimCore:
+    """Arrays of N rows, resets and one agent step (see module docstring).
+
+    ``parallel`` picks the parallel compilation of the task's step kernel (vector env) or the
+    serial one (single env); both come from one source and give identical numbers. The arrays
+    are public for tools and tests that inject a state (``x``) or read the raw outputs
+    (``aux``); agents use the env's documented properties instead.
+    """
+
+    def __init__(self, cfg: EnvConfig, n: int, parallel: bool) -> None:
+        self.cfg = cfg
+        self.n = n
+        task = cfg.task
+        kernels = task.kernels
+        self._step_kernel = kernels.step_parallel if parallel else kernels.step
+        self._observe_kernel = kernels.observe
+        self.cache = TrimCache()
+        self.x = np.zeros((n, cv.N_STATE))
+        self.x_next = np.zeros((n, cv.N_STATE))
+        self.aux = np.zeros((n, cv.N_AUX))
+        self.prm = np.zeros((n, pack_params(cfg.aircraft).size))
+        self.ctrl = np.zeros((n, N_CTRL_ROW))
+        self.wind = np.zeros((n, cv.N_WIND))
+        self.task = np.zeros((n, task.row_size))
+        self.obs = np.zeros((n, task.n_obs))
+        self.terms = np.zeros((n, len(task.reward_terms)))
+        self.reward = np.zeros(n)
+        self.code = np.zeros(n, np.int64)
+        self.action = np.zeros((n, 4))
+        self.steps = np.zeros(n, np.int64)
+        self.trim_actions = np.zeros((n, 4), np.float32)
+        self.trims: list[TrimResult | None] = [None] * n
+        self.field = make_wind_field(cfg, n)
+        self.controls = ControlMapping.from_aircraft(cfg.aircraft)
+        self._ctrl_row = self.controls.row
+        # reason of each code, looked up at index code + n_physics (codes run from -n_physics)
+        self.n_physics_codes = -min(PHYSICS_REASONS)
+        phys = [PHYSICS_REASONS.get(-k, "") for k in range(self.n_physics_codes, 0, -1)]
+        self.reasons = np.array(phys + [""] + list(task.termination_reasons), dtype=object)
+
+    def reset_row(self, i: int, rng: np.random.Generator, options: dict | None) -> None:
+        """Reset row ``i`` to its trimmed initial condition (draws from ``rng`` in a fixed order)."""
+        speed, randomize = check_reset_options(self.cfg, options)
+        x, prm, row, t, trim_action = initial_condition(self.cfg, self.cache, rng, speed, randomize)
+        self.x[i], self.prm[i], self.task[i] = x, prm, row
+        self.ctrl[i] = self._ctrl_row
+        self.action[i] = trim_action
+        self.trim_actions[i] = trim_action
+        self.trims[i] = t
+        self.steps[i] = 0
+        self.code[i] = 0
+        sl = slice(i, i + 1)  # basic slices: the kernels write into the arrays themselves
+        if self.field is not None:
+            self.field.reset_row(i, rng, speed * cv.KT_TO_MPS, self.cfg.height_m, t.state[cv.PSI])
+            w = np.zeros((self.n, cv.N_WIND))
+            self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, w)
+            self.wind[sl] = w[sl]
+        # outputs (rotor state, height) at the reset state: one derivative evaluation
+        derivative(self.x[i], t.control_vector, self.wind[i], self.prm[i], np.empty(cv.N_STATE), self.aux[i])
+        self._observe_kernel(self.x[sl], self.aux[sl], self.task[sl], self.action[sl], self.obs[sl],
+                             self.reward[sl], self.terms[sl])
+
+    def step(self, actions: np.ndarray) -> None:
+        """One agent step of every row with clipped sticks ``actions`` (N, 4)."""
+        self.action[:] = actions
+        cfg = self.cfg
+        if self.field is not None:  # wind at the start of the step, held over it
+            self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, self.wind)
+        self._step_kernel(self.x, self.action, self.wind, self.prm, self.ctrl, self.task, cfg.dt, cfg.n_sub,
+                          self.x_next, self.aux, self.obs, self.reward, self.terms, self.code)
+        self.x, self.x_next = self.x_next, self.x
+        self.steps += 1
+        if self.field is not None:
+            self.field.advance()
+
+    def reason(self, codes: np.ndarray) -> np.ndarray:
+        """termination_reason strings of termination codes (object array)."""
+        return self.reasons[codes + self.n_physics_codes]
+
+
+def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
+    """``info`` of one row (``row``: python floats and strings) or of all rows (``None``: arrays).
+
+    Keys: ``state`` (position, velocities, rates, attitude and the outputs of
+    ``conventions.AUX_NAMES``), ``wind`` (air velocity at the rotor hub, NED, and rotational
+    turbulence, body), ``target`` (the task's ``target_fields``), ``time_s``; after a step also
+    ``reward_terms`` and ``termination_reason``; after a reset ``trim_action``.
+    """
+    task = core.cfg.task
+    if row is not None:
+        x, aux, w, t = core.x[row], core.aux[row], core.wind[row], core.task[row]
+        info: dict[str, Any] = {"state": dict(zip(STATE_INFO_NAMES, x[_STATE_INFO_INDEX].tolist()))}
+        info["state"].update(zip(OUTPUT_INFO_NAMES, aux.tolist()))
+        info["wind"] = {k: float(w[j]) for k, j in WIND_INFO}
+        info["target"] = {k: float(t[j]) for k, j in task.target_fields}
+        info["time_s"] = int(core.steps[row]) / core.cfg.control_hz
+        if reset:
+            info["trim_action"] = core.trim_actions[row].copy()
+        else:
+            info["reward_terms"] = dict(zip(task.reward_terms, core.terms[row].tolist()))
+            info["termination_reason"] = core.reasons[int(core.code[row]) + core.n_physics_codes]
+        return info
+    x, aux = core.x, core.aux
+    info = {"state": {k: x[:, j].copy() for k, j in zip(STATE_INFO_NAMES, _STATE_INFO_INDEX)}}
+    info["state"].update({k: aux[:, j].copy() for j, k in enumerate(OUTPUT_INFO_NAMES)})
+    info["wind"] = {k: core.wind[:, j].copy() for k, j in WIND_INFO}
+    info["target"] = {k: core.task[:, j].copy() for k, j in task.target_fields}
+    info["time_s"] = core.steps / core.cfg.control_hz
+    if reset:
+        info["trim_action"] = core.trim_actions.copy()
+    else:
+        info["reward_terms"] = {k: core.terms[:, j].copy() for j, k in enumerate(task.reward_terms)}
+        info["termination_reason"] = core.reason(core.code)
+    return info

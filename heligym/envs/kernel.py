@@ -1,0 +1,99 @@
+"""The one compiled agent step of every heligym env, bound to a task's compiled functions.
+
+``_env_step`` is the template: sticks -> controls (``controls.sticks_to_controls``), RK4
+substeps of the physics (``physics.integrator.step_into``), then the task's ``observe``,
+``reward`` and ``terminate``. ``compile_task_kernels`` makes a copy of the template whose
+globals ``observe``, ``reward`` and ``terminate`` are the task's functions, compiled serial
+(single env, no thread start-up per step) and parallel (vector env) from one source; without
+fastmath both give identical floating-point results. A new task therefore never edits this
+file or the physics.
+
+numba caches each binding under a name that carries a hash of the task functions' source, so
+editing a task's reward recompiles its kernel instead of loading a stale one.
+
+Termination codes: 0 running, k > 0 the task's ``termination_reasons[k - 1]``, and negative
+for a physics failure: ``-STATUS_NONFINITE`` or ``-STATUS_DIVERGED`` (the row keeps its last
+good state, so its observation stays finite).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import re
+import types
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit, prange
+
+from ..physics import conventions as cv
+from ..physics.integrator import N_WORK, WORK_WIDTH, step_into
+from .controls import sticks_to_controls
+
+# reasons of the physics-failure codes, indexed by -code
+PHYSICS_REASONS = {-cv.STATUS_NONFINITE: "nonfinite", -cv.STATUS_DIVERGED: "diverged"}
+
+
+def _env_step(x, action, wind, prm, ctrl, task, dt, n_sub, x_out, aux, obs, rew, terms, code):
+    """One agent step for every row (leading axis N); ``action`` (N, 4) clipped sticks."""
+    controls = np.empty((x.shape[0], cv.N_CONTROL))
+    work = np.empty((x.shape[0], N_WORK, WORK_WIDTH))
+    for i in prange(x.shape[0]):
+        sticks_to_controls(ctrl[i], action[i], controls[i])
+        status = step_into(x[i], controls[i], wind[i], prm[i], dt, n_sub, x_out[i], aux[i], work[i])
+        observe(x_out[i], aux[i], task[i], action[i], obs[i])  # noqa: F821  (bound per task)
+        rew[i] = reward(x_out[i], aux[i], task[i], action[i], terms[i])  # noqa: F821
+        if status != cv.STATUS_OK:
+            code[i] = -status
+        else:
+            code[i] = terminate(x_out[i], aux[i], task[i])  # noqa: F821
+
+
+def _env_observe(x, aux, task, action, obs, rew, terms):
+    """Observation and reward terms at the current state of every row (after a reset)."""
+    for i in range(x.shape[0]):
+        observe(x[i], aux[i], task[i], action[i], obs[i])  # noqa: F821  (bound per task)
+        rew[i] = reward(x[i], aux[i], task[i], action[i], terms[i])  # noqa: F821
+
+
+class TaskKernels(NamedTuple):
+    step: object           # serial _env_step
+    step_parallel: object  # parallel _env_step
+    observe: object        # _env_observe
+
+
+def _bind(template, name: str, functions: dict, parallel: bool):
+    f = types.FunctionType(template.__code__, {**template.__globals__, **functions}, name)
+    f.__qualname__ = name
+    f.__module__ = template.__module__
+    f.__doc__ = template.__doc__
+    return njit(cache=True, parallel=parallel, error_model="numpy")(f)
+
+
+_KERNELS: dict[str, TaskKernels] = {}
+
+
+def compile_task_kernels(observe, reward, terminate) -> TaskKernels:
+    """The step and observe kernels bound to a task's compiled functions (made once per set)."""
+    sources = []
+    for fn in (observe, reward, terminate):
+        py = getattr(fn, "py_func", None)
+        if py is None:
+            raise TypeError(f"task function {fn!r} must be numba-compiled (@njit)")
+        try:
+            sources.append(f"{py.__module__}.{py.__qualname__}\n{inspect.getsource(py)}")
+        except (OSError, TypeError):  # no source (e.g. built in a REPL): cache by identity
+            sources.append(f"{py.__module__}.{py.__qualname__}@{id(py)}")
+    digest = hashlib.sha256("\n".join(sources).encode()).hexdigest()[:12]
+    if digest in _KERNELS:
+        return _KERNELS[digest]
+    stem = re.sub(r"\W", "_", getattr(observe.py_func, "__module__", "task")) + "_" + digest
+    fns = {"observe": observe, "reward": reward, "terminate": terminate}
+    kernels = TaskKernels(
+        _bind(_env_step, f"env_step_{stem}", fns, parallel=False),
+        _bind(_env_step, f"env_step_parallel_{stem}", fns, parallel=True),
+        _bind(_env_observe, f"env_observe_{stem}", fns, parallel=False),
+    )
+    _KERNELS[digest] = kernels
+    return kernels

@@ -1,0 +1,235 @@
+"""The tracking task: hold a point or a straight track, a speed and a heading from a trim.
+
+Three task specs share these compiled functions and this row layout:
+
+* ``HOVER`` (``heligym/Hover-v0``): hold the target position and heading, zero ground velocity;
+* ``FORWARD_FLIGHT`` (``heligym/ForwardFlight-v0``): hold the airspeed ``T_SPEED`` along the
+  target heading, the target altitude and the track through the target point (cross-track
+  error), with no along-track position target;
+* ``GUST_REJECTION`` (``heligym/GustRejection-v0``): either of the two (hover at
+  ``speed_kt=0``, the default) in turbulence and random gusts.
+
+Reward (dm_control style, bounded): each term is ``exp(-(e / scale)^2)`` in [0, 1] of an error
+``e`` (position, velocity, attitude from the trim attitude, body rates, stick deviation from
+the trim action); the reward is their weighted sum with weights summing to 1, so it lies in
+[0, 1]. Termination: ``ground_contact`` (c.g. below ``T_MIN_HEIGHT`` above the ground),
+``attitude_limit`` (|roll| or |pitch| above ``max_attitude_deg``), ``out_of_bounds`` (farther
+than ``max_distance_m`` from the target point, or from the track in forward flight).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from ..physics import conventions as cv
+from ..wind import random_gust_recipe
+from .task import EpisodeStart, Task
+
+# fmt: off
+T_XN, T_YE, T_ZD = 0, 1, 2          # target point, NED, m
+T_PSI = 3                           # target heading, rad
+T_SPEED = 4                         # target airspeed along the heading, m/s (0 in hover)
+T_PHI0, T_THETA0 = 5, 6             # trim attitude, rad (attitude error is measured from it)
+T_A0 = 7                            # trim action (4 slots)
+T_S_POS, T_S_VEL, T_S_ATT, T_S_RATE, T_S_CTRL = 11, 12, 13, 14, 15   # error scales
+T_W_POS, T_W_VEL, T_W_ATT, T_W_RATE, T_W_CTRL = 16, 17, 18, 19, 20   # weights (sum 1)
+T_MAX_ATT = 21                      # roll/pitch limit, rad
+T_MAX_DIST = 22                     # task box half-size (distance from the target / track), m
+T_MIN_HEIGHT = 23                   # c.g. height above ground that counts as ground contact, m
+T_HOLD_ALONG = 24                   # 1: the along-track position is held (hover); 0: track only
+N_TASK = 25
+# fmt: on
+
+TERM_NAMES = ("position", "velocity", "attitude", "rates", "control")
+N_TERMS = len(TERM_NAMES)
+TRACKING_REASONS = ("ground_contact", "attitude_limit", "out_of_bounds")
+NOT_DONE, GROUND, ATTITUDE, OUT_OF_BOX = 0, 1, 2, 3
+# every reason an episode of these tasks can end with (the last two from the physics)
+TERMINATION_REASONS = ("",) + TRACKING_REASONS + ("nonfinite", "diverged")
+
+OBS_NAMES: tuple[str, ...] = (
+    "u/10", "v/10", "w/10",                      # body velocity over ground, m/s / 10
+    "p", "q", "r",                               # body rates, rad/s
+    "sin_phi", "cos_phi", "sin_theta", "cos_theta", "sin_dpsi", "cos_dpsi",  # dpsi = psi - target
+    "dx_fwd/10", "dx_right/10", "dz_down/10",    # position minus target, heading-aligned frame, m / 10
+    "dv_fwd/10", "dv_right/10", "dv_down/10",    # ground velocity minus target velocity, same frame
+    "height_agl/50",                             # c.g. height above ground, m / 50
+    "prev_collective", "prev_longitudinal", "prev_lateral", "prev_pedal",  # previous action
+)
+N_OBS = len(OBS_NAMES)
+# Observations are clipped to +-OBS_LIMIT (documented): physical states stay well inside (the
+# kernel reports speeds above 300 m/s and rates above 20 rad/s as diverged).
+OBS_LIMIT = 100.0
+
+OPTIONS = {
+    "reward_scales": (2.0, 2.0, 0.1, 0.3, 0.3),   # position m, velocity m/s, attitude rad, rates rad/s, sticks
+    "reward_weights": (0.4, 0.2, 0.2, 0.1, 0.1),  # sum to 1
+    "max_attitude_deg": 60.0,
+    "max_distance_m": 100.0,
+    "min_height_m": 1.0,
+}
+
+
+@njit(cache=True, error_model="numpy")
+def _track_errors(x, row):
+    """Position error (along, cross, down) and ground velocity (along, cross, down) in the
+    target-heading frame."""
+    psi_t = row[T_PSI]
+    c, s = math.cos(psi_t), math.sin(psi_t)
+    dn = x[cv.XN] - row[T_XN]
+    de = x[cv.YE] - row[T_YE]
+    vn, ve, vd = cv.earth_from_body(x[cv.PHI], x[cv.THETA], x[cv.PSI], x[cv.U], x[cv.V], x[cv.W])
+    return (c * dn + s * de, -s * dn + c * de, x[cv.ZD] - row[T_ZD],
+            c * vn + s * ve, -s * vn + c * ve, vd)
+
+
+@njit(cache=True, error_model="numpy")
+def observe(x, aux, row, action, obs):
+    along, cross, down, v_along, v_cross, v_down = _track_errors(x, row)
+    obs[0] = x[cv.U] / 10.0
+    obs[1] = x[cv.V] / 10.0
+    obs[2] = x[cv.W] / 10.0
+    obs[3] = x[cv.P]
+    obs[4] = x[cv.Q]
+    obs[5] = x[cv.R]
+    obs[6] = math.sin(x[cv.PHI])
+    obs[7] = math.cos(x[cv.PHI])
+    obs[8] = math.sin(x[cv.THETA])
+    obs[9] = math.cos(x[cv.THETA])
+    dpsi = x[cv.PSI] - row[T_PSI]
+    obs[10] = math.sin(dpsi)
+    obs[11] = math.cos(dpsi)
+    obs[12] = along / 10.0
+    obs[13] = cross / 10.0
+    obs[14] = down / 10.0
+    obs[15] = (v_along - row[T_SPEED]) / 10.0
+    obs[16] = v_cross / 10.0
+    obs[17] = v_down / 10.0
+    obs[18] = aux[cv.A_HEIGHT_AGL] / 50.0
+    for i in range(4):
+        obs[19 + i] = action[i]
+    for i in range(N_OBS):
+        # a non-finite entry (only from a state injected from outside) reads as 0: never NaN
+        obs[i] = min(max(obs[i], -OBS_LIMIT), OBS_LIMIT) if math.isfinite(obs[i]) else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+@njit(cache=True, error_model="numpy")
+def _distance(row, along, cross, down):
+    """Distance from the target point (hover) or from the track (forward flight), m."""
+    return math.sqrt(row[T_HOLD_ALONG] * along * along + cross * cross + down * down)
+
+
+@njit(cache=True, error_model="numpy")
+def reward(x, aux, row, action, terms):
+    along, cross, down, v_along, v_cross, v_down = _track_errors(x, row)
+    dist = _distance(row, along, cross, down)
+    dv = math.sqrt((v_along - row[T_SPEED]) ** 2 + v_cross * v_cross + v_down * v_down)
+    dphi = x[cv.PHI] - row[T_PHI0]
+    dth = x[cv.THETA] - row[T_THETA0]
+    dpsi = _wrap(x[cv.PSI] - row[T_PSI])
+    datt = math.sqrt(dphi * dphi + dth * dth + dpsi * dpsi)
+    rate = math.sqrt(x[cv.P] ** 2 + x[cv.Q] ** 2 + x[cv.R] ** 2)
+    dctl = 0.0
+    for i in range(4):
+        dctl += (action[i] - row[T_A0 + i]) ** 2
+    dctl = math.sqrt(dctl)
+    terms[0] = math.exp(-((dist / row[T_S_POS]) ** 2))
+    terms[1] = math.exp(-((dv / row[T_S_VEL]) ** 2))
+    terms[2] = math.exp(-((datt / row[T_S_ATT]) ** 2))
+    terms[3] = math.exp(-((rate / row[T_S_RATE]) ** 2))
+    terms[4] = math.exp(-((dctl / row[T_S_CTRL]) ** 2))
+    r = 0.0
+    for i in range(N_TERMS):
+        r += row[T_W_POS + i] * terms[i]
+    return r
+
+
+@njit(cache=True, error_model="numpy")
+def terminate(x, aux, row):
+    if aux[cv.A_HEIGHT_AGL] < row[T_MIN_HEIGHT]:
+        return GROUND
+    if abs(x[cv.PHI]) > row[T_MAX_ATT] or abs(x[cv.THETA]) > row[T_MAX_ATT]:
+        return ATTITUDE
+    along, cross, down, _, _, _ = _track_errors(x, row)
+    if _distance(row, along, cross, down) > row[T_MAX_DIST]:
+        return OUT_OF_BOX
+    return NOT_DONE
+
+
+def _finite_option(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(float(value)) or float(value) <= 0:
+        raise ValueError(f"{name}={value!r} must be a finite positive number")
+    return float(value)
+
+
+def check_options(opts: dict) -> dict:
+    """Validate the tracking options (errors name the keyword and the value)."""
+    w = np.asarray(opts["reward_weights"], dtype=float)
+    if w.shape != (N_TERMS,) or not np.isclose(w.sum(), 1.0) or np.any(w < 0):
+        raise ValueError(f"reward weights={tuple(opts['reward_weights'])} must be {N_TERMS} non-negative "
+                         "numbers summing to 1")
+    s = np.asarray(opts["reward_scales"], dtype=float)
+    if s.shape != (N_TERMS,) or np.any(~(s > 0)):
+        raise ValueError(f"reward scales={tuple(opts['reward_scales'])} must be {N_TERMS} positive numbers")
+    out = dict(opts, reward_weights=tuple(w.tolist()), reward_scales=tuple(s.tolist()))
+    for k in ("max_attitude_deg", "max_distance_m", "min_height_m"):
+        out[k] = _finite_option(k, opts[k])
+    return out
+
+
+def _starter(hold_along: str):
+    """``start`` of a tracking task; ``hold_along``: "always", "never" or "in_hover"."""
+
+    def start(ep: EpisodeStart) -> np.ndarray:
+        o = ep.options
+        row = np.zeros(N_TASK)
+        row[T_XN:T_ZD + 1] = ep.state[cv.XN:cv.ZD + 1]
+        row[T_PSI] = ep.trim.state[cv.PSI]
+        hover = ep.speed_kt == 0.0
+        hold = hold_along == "always" or (hold_along == "in_hover" and hover)
+        row[T_SPEED] = 0.0 if hold else ep.speed_kt * cv.KT_TO_MPS
+        row[T_PHI0], row[T_THETA0] = ep.trim.roll, ep.trim.pitch
+        row[T_A0:T_A0 + 4] = ep.trim_action
+        row[T_S_POS:T_S_CTRL + 1] = o["reward_scales"]
+        row[T_W_POS:T_W_CTRL + 1] = o["reward_weights"]
+        row[T_MAX_ATT] = math.radians(o["max_attitude_deg"])
+        row[T_MAX_DIST] = o["max_distance_m"]
+        row[T_MIN_HEIGHT] = o["min_height_m"]
+        row[T_HOLD_ALONG] = 1.0 if hold else 0.0
+        return row
+
+    return start
+
+
+TARGET_FIELDS = (("x", T_XN), ("y", T_YE), ("z", T_ZD), ("psi", T_PSI), ("speed_mps", T_SPEED))
+
+
+def _tracking_task(name: str, hold_along: str, description: str, **kw: Any) -> Task:
+    return Task(
+        name=name, obs_names=OBS_NAMES, obs_limit=OBS_LIMIT, reward_terms=TERM_NAMES,
+        termination_reasons=TRACKING_REASONS, row_size=N_TASK, target_fields=TARGET_FIELDS,
+        observe=observe, reward=reward, terminate=terminate, start=_starter(hold_along),
+        options=OPTIONS, check_options=check_options, description=description,
+        attributes={"hold_along_track": hold_along}, **kw,
+    )
+
+
+HOVER = _tracking_task("hover", "always", "hold position and heading from a trimmed hover",
+                       env_defaults={"height_m": 20.0}, fixed_speed_kt=0.0, env_name="Hover-v0")
+FORWARD_FLIGHT = _tracking_task("forward_flight", "never",
+                                "hold airspeed, altitude, track and heading from trimmed level flight",
+                                env_defaults={"speed_kt": 80.0, "height_m": 100.0}, env_name="ForwardFlight-v0")
+GUST_REJECTION = _tracking_task("gust_rejection", "in_hover",
+                                "hold hover (speed_kt=0) or level flight in turbulence and random gusts",
+                                env_defaults={"speed_kt": 0.0, "height_m": None, "wind": random_gust_recipe()},
+                                env_name="GustRejection-v0")

@@ -1,0 +1,125 @@
+"""Native vector environment: N aircraft stepped in one compiled, parallel kernel call.
+
+``gymnasium.make_vec("heligym/Hover-v0", num_envs=N, vectorization_mode="vector_entry_point")``
+builds one of these. Each sub-env has its own generator (seeds ``seed + i``) and runs exactly
+the single environment's code (the task's kernel compiled parallel, ``SimCore``,
+``core_info``), so sub-env i follows the trajectory of a single env seeded ``seed + i`` with
+the same actions. Autoreset follows gymnasium 1.x ``NEXT_STEP`` by default: the step after a
+sub-env terminates or truncates resets it (its action is ignored) and returns the reset
+observation with reward 0. ``autoreset_mode="SameStep"`` resets in the same step and puts the
+final observation in ``info["final_obs"]`` (masked by ``info["_final_obs"]``), as
+stable-baselines3 expects.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+
+from .config import check_action, make_config
+from .core import SimCore, core_info
+from .env import EnvInterface
+from .registration import resolve_task
+from .task import Task
+
+
+class HeliVectorEnv(EnvInterface, VectorEnv):
+    """N sub-envs of ``HeliEnv`` (same keywords, plus ``num_envs`` and ``autoreset_mode``).
+
+    Spaces: ``single_action_space`` / ``single_observation_space`` as ``HeliEnv``, batched on a
+    leading axis N. ``info`` holds the single env's keys with arrays of N entries. No
+    rendering (render a single env). Version history: v0.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    default_task: "str | Task" = "hover"
+
+    def __init__(self, num_envs: int = 1, autoreset_mode: "AutoresetMode | str" = AutoresetMode.NEXT_STEP,
+                 task: "str | Task | None" = None, **kwargs: Any) -> None:
+        mode = AutoresetMode(autoreset_mode)
+        if mode == AutoresetMode.DISABLED:
+            raise ValueError("autoreset_mode=DISABLED is not supported; use NEXT_STEP or SAME_STEP")
+        self.autoreset_mode = mode
+        self.metadata = dict(self.metadata, autoreset_mode=mode)
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs={num_envs!r} must be a positive integer")
+        if kwargs.pop("render_mode", None) is not None:
+            raise ValueError("the vector env does not render; render a single env instead")
+        kwargs.pop("max_episode_steps", None)
+        self.config = make_config(resolve_task(task if task is not None else self.default_task), **kwargs)
+        spec = self.config.task
+        n = int(num_envs)
+        self.num_envs = n
+        self.render_mode = None
+        self.single_action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+        self.single_observation_space = gym.spaces.Box(-spec.obs_limit, spec.obs_limit, (spec.n_obs,), np.float32)
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, n)
+        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, n)
+        self.obs_names = spec.obs_names
+        self._core = SimCore(self.config, n, parallel=True)
+        self._needs_reset = np.zeros(n, bool)
+        self._rngs: list[np.random.Generator] = [np.random.default_rng() for _ in range(n)]
+        self._options: dict | None = None
+
+    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
+        if seed is not None:
+            seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) else list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed list has {len(seeds)} entries, expected num_envs={self.num_envs}")
+            self._rngs = [np.random.default_rng(s) for s in seeds]
+        self._options = options
+        self._reset_rows(np.arange(self.num_envs))
+        self._needs_reset[:] = False
+        return self._core.obs.astype(np.float32), core_info(self._core, None, reset=True)
+
+    def step(self, actions):
+        core = self._core
+        core.step(check_action(actions, (self.num_envs, 4)))
+        terminated = core.code != 0
+        truncated = ~terminated & (core.steps >= self.config.max_steps)
+        extra: dict[str, Any] = {}
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            reset_rows = np.flatnonzero(self._needs_reset)
+            self._reset_rows(reset_rows)  # a reset row's code is 0: reason "", not terminated
+            core.reward[reset_rows] = 0.0
+            truncated[reset_rows] = False
+            terminated = core.code != 0
+            self._needs_reset = terminated | truncated
+        else:  # SAME_STEP: reset at once, the final observation goes in info["final_obs"]
+            done = np.flatnonzero(terminated | truncated)
+            if done.size:
+                final = core_info(core, None, reset=False)
+                extra = {"final_obs": core.obs.astype(np.float32), "_final_obs": terminated | truncated,
+                         "final_state": final["state"]}
+                reasons = final["termination_reason"]
+                self._reset_rows(done)
+        info = core_info(core, None, reset=False)
+        if extra:
+            info["termination_reason"] = reasons  # the reasons of the rows that just ended
+        info.update(extra)
+        return core.obs.astype(np.float32), core.reward.copy(), terminated, truncated, info
+
+    def _reset_rows(self, rows: np.ndarray) -> None:
+        for i in rows:
+            self._core.reset_row(int(i), self._rngs[int(i)], self._options)
+
+
+class HoverVectorEnv(HeliVectorEnv):
+    """Vector version of ``HoverEnv`` (``HeliVectorEnv(task="hover")``)."""
+
+    default_task = "hover"
+
+
+class ForwardFlightVectorEnv(HeliVectorEnv):
+    """Vector version of ``ForwardFlightEnv`` (``HeliVectorEnv(task="forward_flight")``)."""
+
+    default_task = "forward_flight"
+
+
+class GustRejectionVectorEnv(HeliVectorEnv):
+    """Vector version of ``GustRejectionEnv`` (``HeliVectorEnv(task="gust_rejection")``)."""
+
+    default_task = "gust_rejection"

@@ -1,0 +1,103 @@
+"""Fixed-step classical RK4 integration of ``dynamics.derivative``: one aircraft or a batch.
+
+One implementation serves a single aircraft and a batch: ``step_batch`` is a ``prange`` loop
+that calls ``step_into`` on each row, so a row of a batch equals the single run bit for bit.
+A step whose result is non-finite or beyond physical bounds (``dynamics.check_state``) stops
+and keeps the last good state, so a diverged state is never returned.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from . import conventions as cv
+from .dynamics import check_state, derivative
+
+# scratch rows used by one RK4 step: k1..k4, the trial state, and an output buffer
+N_WORK = 6
+WORK_WIDTH = max(cv.N_STATE, cv.N_AUX)
+
+
+@njit(cache=True, error_model="numpy")
+def step_into(x, u, wind, prm, dt, n_sub, x_out, aux, work) -> int:
+    """``step`` with caller-provided scratch ``work`` (N_WORK, WORK_WIDTH): no allocation.
+
+    The batch kernels give each row its own scratch, so parallel rows never touch the
+    allocator; the arithmetic is exactly ``step``'s.
+    """
+    n = cv.N_STATE
+    k1 = work[0, :n]
+    k2 = work[1, :n]
+    k3 = work[2, :n]
+    k4 = work[3, :n]
+    xt = work[4, :n]
+    want_aux = aux.shape[0] > 0
+    if not want_aux:
+        aux = work[5, : cv.N_AUX]
+    for i in range(n):
+        x_out[i] = x[i]
+    for _ in range(n_sub):
+        derivative(x_out, u, wind, prm, k1, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + 0.5 * dt * k1[i]
+        derivative(xt, u, wind, prm, k2, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + 0.5 * dt * k2[i]
+        derivative(xt, u, wind, prm, k3, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + dt * k3[i]
+        derivative(xt, u, wind, prm, k4, aux)
+        for i in range(n):
+            xt[i] = x_out[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        status = check_state(xt)
+        if status != cv.STATUS_OK:
+            derivative(x_out, u, wind, prm, k1, aux)
+            return status
+        for i in range(n):
+            x_out[i] = xt[i]
+    if want_aux:
+        derivative(x_out, u, wind, prm, k1, aux)
+    return cv.STATUS_OK
+
+
+@njit(cache=True, error_model="numpy")
+def step(x, u, wind, prm, dt, n_sub, x_out, aux) -> int:
+    """Advance ``x`` by ``n_sub`` classical RK4 steps of ``dt`` s with held controls and wind.
+
+    Writes the new state to ``x_out`` and the outputs at the new state to ``aux`` (pass an
+    empty array to skip that extra evaluation); returns a status code
+    (``conventions.STATUS_*``). On a non-OK status the integration stops and
+    ``x_out`` holds the last good state, so a diverged state is never returned.
+    """
+    work = np.empty((N_WORK, WORK_WIDTH))
+    return step_into(x, u, wind, prm, dt, n_sub, x_out, aux, work)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def step_batch(x, u, wind, prm, dt, n_sub, x_out, aux, status):
+    """Batched ``step`` over rows: x (N, 12), u (N, 4), wind (N, N_WIND), prm (N, P) -> x_out, aux, status.
+
+    ``aux`` is (N, N_AUX), or (N, 0) to skip the outputs (one derivative evaluation fewer).
+    Each row runs exactly the code of ``step``, so a row equals its single-aircraft run.
+    """
+    work = np.empty((x.shape[0], N_WORK, WORK_WIDTH))
+    for i in prange(x.shape[0]):
+        status[i] = step_into(x[i], u[i], wind[i], prm[i], dt, n_sub, x_out[i], aux[i], work[i])
+
+
+@njit(cache=True, error_model="numpy")
+def simulate(x0, u, wind, prm, dt, n_steps, out):
+    """Fly ``n_steps`` RK4 steps with held inputs; ``out`` (n_steps+1, 12) gets the history.
+
+    Returns the number of steps completed (fewer than ``n_steps`` if the state diverged).
+    """
+    aux = np.empty(0)
+    work = np.empty((N_WORK, WORK_WIDTH))
+    for i in range(cv.N_STATE):
+        out[0, i] = x0[i]
+    for k in range(n_steps):
+        s = step_into(out[k], u, wind, prm, dt, 1, out[k + 1], aux, work)
+        if s != cv.STATUS_OK:
+            return k
+    return n_steps
