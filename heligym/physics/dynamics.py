@@ -74,17 +74,17 @@ def derivative(x, u, wind, prm, dx, aux):
     ph = pa * cg + ra * sg
     # hub height: c.g. height minus the earth-z of the hub offset (C_be^T r_hub)_z
     hub_agl = height_agl - (c02 * hx + c12 * hy + c22 * hz)
-    (xr, yr, zr, lr, mr, nr, thrust, pmr, torque, lam0, b0, b1c, b1s, mu, ct) = main_rotor_loads(
+    rotor = main_rotor_loads(
         uh, vhb, wh, ph, qa, u[cv.THETA0], u[cv.THETA1S], u[cv.THETA1C], rho,
         hub_agl / prm[ip.MR_R], prm,
     )
     # shaft axes back to body axes
-    fx = xr * cg - zr * sg
-    fy = yr
-    fz = xr * sg + zr * cg
-    mlx = lr * cg - nr * sg
-    mly = mr
-    mlz = lr * sg + nr * cg
+    fx = rotor.x * cg - rotor.z * sg
+    fy = rotor.y
+    fz = rotor.x * sg + rotor.z * cg
+    mlx = rotor.l * cg - rotor.n * sg
+    mly = rotor.m
+    mlz = rotor.l * sg + rotor.n * cg
     # moment about the c.g. = hub moment + r_hub x F
     ml = mlx + hy * fz - hz * fy
     mm = mly + hz * fx - hx * fz
@@ -117,7 +117,7 @@ def derivative(x, u, wind, prm, dx, aux):
     mm += f[4]
     mn += f[5]
     muz = wh / (prm[ip.MR_OMEGA] * prm[ip.MR_R])
-    f = tailplane_loads(ua - emp_du, va - emp_dv, wa - emp_dw, pa, qa, ra, lam0, mu, muz, rho, prm)
+    f = tailplane_loads(ua - emp_du, va - emp_dv, wa - emp_dw, pa, qa, ra, rotor.lambda0, rotor.mu, muz, rho, prm)
     fz += f[2]
     mm += f[4]
     f = fin_loads(ua - emp_du, va - emp_dv, wa - emp_dw, pa, qa, ra, rho, prm)
@@ -152,21 +152,21 @@ def derivative(x, u, wind, prm, dx, aux):
     dx[cv.ZD] = c02 * uu + c12 * vv + c22 * ww
 
     ploss = prm[ip.TRANS_LOSS]
-    aux[cv.A_THRUST] = thrust
-    aux[cv.A_POWER_MR] = pmr
+    aux[cv.A_THRUST] = rotor.thrust
+    aux[cv.A_POWER_MR] = rotor.power
     aux[cv.A_POWER_TR] = p_tr
-    aux[cv.A_POWER] = (pmr + p_tr) * (1.0 + ploss)
-    aux[cv.A_LAMBDA0] = lam0
+    aux[cv.A_POWER] = (rotor.power + p_tr) * (1.0 + ploss)
+    aux[cv.A_LAMBDA0] = rotor.lambda0
     aux[cv.A_LAMBDA0_TR] = lam_tr
-    aux[cv.A_BETA0] = b0
-    aux[cv.A_BETA1C] = b1c
-    aux[cv.A_BETA1S] = b1s
+    aux[cv.A_BETA0] = rotor.beta0
+    aux[cv.A_BETA1C] = rotor.beta1c
+    aux[cv.A_BETA1S] = rotor.beta1s
     aux[cv.A_THRUST_TR] = t_tr
-    aux[cv.A_MU] = mu
-    aux[cv.A_CT] = ct
+    aux[cv.A_MU] = rotor.mu
+    aux[cv.A_CT] = rotor.ct
     aux[cv.A_AIRSPEED] = math.sqrt(ua * ua + va * va + wa * wa)
     aux[cv.A_HEIGHT_AGL] = height_agl
-    aux[cv.A_TORQUE] = torque
+    aux[cv.A_TORQUE] = rotor.torque
     aux[cv.A_RHO] = rho
 
 

@@ -1,156 +1,210 @@
-"""Layout of the packed parameter vector that the compiled kernels read.
+"""Every model parameter declared once: the aircraft-file schema, the packing and the kernel
+offsets all come from the tables here.
 
-One flat float64 array per aircraft (row of a batch). Built by
-``heligym.aircraft.pack_params``; the kernels index it with these constants, which numba
-folds in at compile time. SI units and radians throughout.
+The compiled kernels read one flat float64 vector per aircraft (a row of a batch): the
+aircraft block (``AIRCRAFT``: constant properties of the helicopter, read from its TOML file
+or derived from it) followed by the options block (``OPTIONS``: settings of the simulation
+scenario, not of the helicopter - gravity, ground elevation, ground effect on/off), as MuJoCo
+keeps mjModel apart from mjOption. Each row of a table names its kernel constant (``MR_R``:
+an int offset that numba folds in at compile time), its slot count, unit, TOML key and
+validation kind, and a description; a derived value (``derive``) is computed from the
+validated ``Aircraft``. Adding a parameter is one row here (and its value in the TOML files).
+
+Validation kinds: "float" (finite), "pos" (> 0), "nonneg" (>= 0), "frac" ([0, 1)), "int"
+(positive integer), "str", "vecN" (N finite floats), "range" ([min, max] with min < max).
+SI units and radians throughout.
 """
 
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .atmosphere import G0
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: ``name`` (kernel constant, or None for a file value the kernels do not
+    read), ``slots``, ``unit``, ``key`` ("section.key" in the aircraft file, or None for a
+    derived value), ``kind`` (validation kind of the key), ``doc``, and ``derive(aircraft)``
+    for a packed value that is not the file value itself; ``components`` name the slots of a
+    vector (``MR_X``, ``MR_Y``, ``MR_Z``)."""
+
+    name: str | None
+    slots: int
+    unit: str
+    key: str | None
+    kind: str | None
+    doc: str
+    derive: Callable[[Any], Any] | None = None
+    components: tuple[str, ...] = ()  # kernel constants of the single slots of a vector
+
+
+def _mr(ac, key):
+    return ac["main_rotor"][key]
+
+
 # fmt: off
-MR_R = 0  # main rotor radius, m
-MR_OMEGA = 1  # main rotor speed, rad/s
-MR_NB = 2  # number of blades
-MR_SIGMA = 3  # solidity
-MR_CHORD = 4  # blade chord, m
-MR_A0 = 5  # blade lift slope, 1/rad
-MR_DELTA0 = 6  # profile drag delta0
-MR_DELTA2 = 7  # profile drag delta2 (delta = delta0 + delta2 CT^2)
-MR_TWIST = 8  # linear twist root to tip, rad
-MR_IBETA = 9  # blade flap inertia about the (equivalent) hinge, kg m^2
-MR_KBETA = 10  # flap hub spring (or equivalent spring of a hinge offset), N m/rad
-MR_SHAFT_TILT = 11  # forward shaft tilt, rad
-MR_X = 12  # hub position from c.g., body x, m
-MR_Y = 13  # hub position from c.g., body y, m
-MR_Z = 14  # hub position from c.g., body z (negative above), m
-MR_KTIP = 15  # induced power factor on the momentum inflow (1 = ideal)
-TR_R = 16  # tail rotor radius, m
-TR_OMEGA = 17  # tail rotor speed, rad/s
-TR_SIGMA = 18  # tail rotor solidity
-TR_A0 = 19  # tail rotor lift slope, 1/rad
-TR_DELTA0 = 20  # tail rotor delta0
-TR_DELTA2 = 21  # tail rotor delta2
-TR_TWIST = 22  # tail rotor twist, rad
-TR_LOCK = 23  # tail rotor Lock number at sea level (for delta-3)
-TR_TAN_DELTA3 = 24  # tan(delta3) pitch-flap coupling
-TR_CANT = 25  # tail rotor cant angle (thrust tilted up), rad
-TR_BLOCKAGE = 26  # fin blockage: thrust multiplied by (1 - blockage)
-TR_X = 27  # tail rotor hub x from c.g., m
-TR_Y = 28  # tail rotor hub y from c.g., m
-TR_Z = 29  # tail rotor hub z from c.g., m
-FUS_HAS_TABLE = 30  # 1: Padfield polynomial fuselage; 0: flat-plate areas
-FUS_VREF = 31  # reference speed of the polynomials, m/s
-FUS_X0 = 32  # X_f polynomial c0..c3 (4 slots)
-FUS_Z0 = 36  # Z_f polynomial (4 slots)
-FUS_M0 = 40  # M_f polynomial (4 slots)
-FUS_Y0 = 44  # Y_f polynomial in beta (4 slots)
-FUS_N0 = 48  # N_f polynomial in beta (4 slots)
-FUS_FX = 52  # flat-plate drag area along x, m^2
-FUS_FY = 53  # flat-plate drag area along y, m^2
-FUS_FZ = 54  # flat-plate drag area along z, m^2
-FUS_ALPHA_MAX = 55  # polynomial validity limit on incidence and sideslip, rad
-HT_S = 56  # tailplane area, m^2
-HT_A = 57  # tailplane lift slope, 1/rad
-HT_INC = 58  # tailplane incidence, rad
-HT_X = 59  # tailplane x from c.g., m
-HT_Z = 60  # tailplane z from c.g., m
-HT_ALPHA_STALL = 61  # tailplane stall angle, rad
-HT_KDW = 62  # main-rotor downwash factor at the tailplane (times lambda0 Omega R)
-VF_S = 63  # fin area, m^2
-VF_A = 64  # fin lift slope, 1/rad
-VF_INC = 65  # fin incidence (positive: side force to starboard), rad
-VF_X = 66  # fin x from c.g., m
-VF_Z = 67  # fin z from c.g., m
-VF_ALPHA_STALL = 68  # fin stall angle, rad
-MASS = 69  # mass, kg
-IXX = 70  # roll inertia, kg m^2
-IYY = 71  # pitch inertia, kg m^2
-IZZ = 72  # yaw inertia, kg m^2
-IXZ = 73  # product of inertia, kg m^2
-TRANS_LOSS = 74  # transmission loss as a fraction of shaft power
-GRAVITY = 75  # gravitational acceleration, m/s^2
-GROUND_ALT = 76  # ground elevation above sea level, m (sim setting)
-GROUND_EFFECT = 77  # 1: Cheeseman-Bennett ground effect on; 0: off (sim setting)
-MR_COS_TILT = 78  # cos(shaft tilt), precomputed
-MR_SIN_TILT = 79  # sin(shaft tilt), precomputed
-TR_COS_CANT = 80  # cos(tail rotor cant), precomputed
-TR_SIN_CANT = 81  # sin(tail rotor cant), precomputed
-HT_SIN_INC = 82  # sin(tailplane incidence), precomputed
-HT_COS_INC = 83  # cos(tailplane incidence), precomputed
-VF_SIN_INC = 84  # sin(fin incidence), precomputed
-VF_COS_INC = 85  # cos(fin incidence), precomputed
-N_PARAMS = 86
+AIRCRAFT: tuple[Param, ...] = (
+    Param(None, 0, "-", "meta.name", "str", "aircraft name"),
+    Param(None, 0, "-", "meta.description", "str", "one-line description"),
+    # main rotor
+    Param("MR_R", 1, "m", "main_rotor.radius_m", "pos", "main rotor radius"),
+    Param("MR_OMEGA", 1, "rad/s", "main_rotor.omega_rad_s", "pos", "main rotor speed"),
+    Param("MR_NB", 1, "-", "main_rotor.blades", "int", "number of blades"),
+    Param("MR_SIGMA", 1, "-", None, None, "solidity N c / (pi R)", lambda ac: ac.solidity),
+    Param("MR_CHORD", 1, "m", "main_rotor.chord_m", "pos", "blade chord"),
+    Param("MR_A0", 1, "1/rad", "main_rotor.lift_slope_per_rad", "pos", "blade lift slope"),
+    Param("MR_DELTA0", 1, "-", "main_rotor.delta0", "nonneg", "profile drag delta0"),
+    Param("MR_DELTA2", 1, "-", "main_rotor.delta2", "nonneg", "profile drag delta2 (delta = delta0 + delta2 CT^2)"),
+    Param("MR_TWIST", 1, "rad", "main_rotor.twist_rad", "float", "linear twist, root to tip"),
+    Param("MR_IBETA", 1, "kg m^2", "main_rotor.flap_inertia_kg_m2", "pos",
+          "blade flap inertia about the (equivalent) hinge; or from lock_number", lambda ac: ac.flap_inertia_kg_m2),
+    Param(None, 0, "-", "main_rotor.lock_number", "pos", "sea-level Lock number (instead of flap_inertia_kg_m2)"),
+    Param("MR_KBETA", 1, "N m/rad", "main_rotor.hub_stiffness_Nm_per_rad", "nonneg",
+          "flap hub spring (or the equivalent spring of a hinge offset)", lambda ac: ac.hub_stiffness_Nm_per_rad),
+    Param(None, 0, "-", "main_rotor.hinge_offset_ratio", "frac", "flap hinge offset e/R (instead of a hub spring)"),
+    Param("MR_SHAFT_TILT", 1, "rad", "main_rotor.shaft_tilt_rad", "float", "forward shaft tilt"),
+    Param("MR_X", 3, "m", "main_rotor.hub_position_m", "vec3", "hub position from the c.g., body axes (x, y, z)",
+          components=("MR_X", "MR_Y", "MR_Z")),
+    Param("MR_KTIP", 1, "-", "main_rotor.induced_power_factor", "pos", "induced power factor on the momentum inflow"),
+    # tail rotor
+    Param("TR_R", 1, "m", "tail_rotor.radius_m", "pos", "tail rotor radius"),
+    Param("TR_OMEGA", 1, "rad/s", "tail_rotor.omega_rad_s", "pos", "tail rotor speed"),
+    Param(None, 0, "-", "tail_rotor.blades", "int", "tail rotor blades (enter the solidity)"),
+    Param(None, 0, "m", "tail_rotor.chord_m", "pos", "tail rotor chord (enters the solidity)"),
+    Param("TR_SIGMA", 1, "-", None, None, "tail rotor solidity",
+          lambda ac: ac["tail_rotor"]["blades"] * ac["tail_rotor"]["chord_m"] / (math.pi * ac["tail_rotor"]["radius_m"])),
+    Param("TR_A0", 1, "1/rad", "tail_rotor.lift_slope_per_rad", "pos", "tail rotor lift slope"),
+    Param("TR_DELTA0", 1, "-", "tail_rotor.delta0", "nonneg", "tail rotor delta0"),
+    Param("TR_DELTA2", 1, "-", "tail_rotor.delta2", "nonneg", "tail rotor delta2"),
+    Param("TR_TWIST", 1, "rad", "tail_rotor.twist_rad", "float", "tail rotor twist"),
+    Param("TR_LOCK", 1, "-", "tail_rotor.lock_number", "nonneg", "tail rotor Lock number at sea level (for delta-3)"),
+    Param("TR_TAN_DELTA3", 1, "-", "tail_rotor.delta3_rad", "float", "tan(delta3) pitch-flap coupling",
+          lambda ac: math.tan(ac["tail_rotor"]["delta3_rad"])),
+    Param("TR_CANT", 1, "rad", "tail_rotor.cant_rad", "float", "tail rotor cant angle (thrust tilted up)"),
+    Param("TR_BLOCKAGE", 1, "-", "tail_rotor.fin_blockage", "frac", "fin blockage: thrust times (1 - blockage)"),
+    Param("TR_X", 3, "m", "tail_rotor.hub_position_m", "vec3", "tail rotor hub from the c.g. (x, y, z)",
+          components=("TR_X", "TR_Y", "TR_Z")),
+    # fuselage
+    Param("FUS_HAS_TABLE", 1, "-", "fuselage.model", "str", "1: Padfield polynomials ('table'); 0: 'flat_plate'",
+          lambda ac: 1.0 if ac["fuselage"]["model"] == "table" else 0.0),
+    Param("FUS_VREF", 1, "m/s", "fuselage.reference_speed_mps", "pos", "reference speed of the polynomials"),
+    Param("FUS_X0", 4, "N", "fuselage.X_poly", "vec4", "X_f polynomial c0..c3 in incidence"),
+    Param("FUS_Z0", 4, "N", "fuselage.Z_poly", "vec4", "Z_f polynomial in incidence"),
+    Param("FUS_M0", 4, "N m", "fuselage.M_poly", "vec4", "M_f polynomial in incidence"),
+    Param("FUS_Y0", 4, "N", "fuselage.Y_poly", "vec4", "Y_f polynomial in sideslip"),
+    Param("FUS_N0", 4, "N m", "fuselage.N_poly", "vec4", "N_f polynomial in sideslip"),
+    Param("FUS_FX", 3, "m^2", "fuselage.drag_area_m2", "vec3", "flat-plate drag areas along x, y, z",
+          components=("FUS_FX", "FUS_FY", "FUS_FZ")),
+    Param("FUS_ALPHA_MAX", 1, "rad", "fuselage.angle_limit_rad", "pos", "polynomial validity limit on the angles"),
+    # tailplane
+    Param("HT_S", 1, "m^2", "tailplane.area_m2", "nonneg", "tailplane area"),
+    Param("HT_A", 1, "1/rad", "tailplane.lift_slope_per_rad", "nonneg", "tailplane lift slope"),
+    Param("HT_INC", 1, "rad", "tailplane.incidence_rad", "float", "tailplane incidence"),
+    Param("HT_X", 2, "m", "tailplane.position_m", "vec2", "tailplane (x, z) from the c.g.", components=("HT_X", "HT_Z")),
+    Param("HT_ALPHA_STALL", 1, "rad", "tailplane.stall_rad", "pos", "tailplane stall angle"),
+    Param("HT_KDW", 1, "-", "tailplane.downwash_factor", "nonneg", "main-rotor downwash at the tailplane / (lambda0 Omega R)"),
+    # fin
+    Param("VF_S", 1, "m^2", "fin.area_m2", "nonneg", "fin area"),
+    Param("VF_A", 1, "1/rad", "fin.lift_slope_per_rad", "nonneg", "fin lift slope"),
+    Param("VF_INC", 1, "rad", "fin.incidence_rad", "float", "fin incidence (positive: side force to starboard)"),
+    Param("VF_X", 2, "m", "fin.position_m", "vec2", "fin (x, z) from the c.g.", components=("VF_X", "VF_Z")),
+    Param("VF_ALPHA_STALL", 1, "rad", "fin.stall_rad", "pos", "fin stall angle"),
+    # mass and inertia
+    Param("MASS", 1, "kg", "mass.mass_kg", "pos", "mass"),
+    Param("IXX", 1, "kg m^2", "mass.Ixx_kg_m2", "pos", "roll inertia"),
+    Param("IYY", 1, "kg m^2", "mass.Iyy_kg_m2", "pos", "pitch inertia"),
+    Param("IZZ", 1, "kg m^2", "mass.Izz_kg_m2", "pos", "yaw inertia"),
+    Param("IXZ", 1, "kg m^2", "mass.Ixz_kg_m2", "float", "product of inertia"),
+    # powerplant and controls
+    Param("TRANS_LOSS", 1, "-", "powerplant.transmission_loss", "frac", "transmission loss, fraction of shaft power"),
+    Param(None, 0, "W", "powerplant.max_power_W", "pos", "maximum engine power (a trim check)"),
+    Param(None, 0, "rad", "controls.theta0_rad", "range", "collective range [min, max]"),
+    Param(None, 0, "rad", "controls.theta1s_rad", "range", "longitudinal cyclic range"),
+    Param(None, 0, "rad", "controls.theta1c_rad", "range", "lateral cyclic range"),
+    Param(None, 0, "rad", "controls.theta0T_rad", "range", "tail-rotor collective range"),
+    # precomputed trigonometry of constant angles (the kernels never recompute them)
+    Param("MR_COS_TILT", 1, "-", None, None, "cos(shaft tilt)", lambda ac: math.cos(_mr(ac, "shaft_tilt_rad"))),
+    Param("MR_SIN_TILT", 1, "-", None, None, "sin(shaft tilt)", lambda ac: math.sin(_mr(ac, "shaft_tilt_rad"))),
+    Param("TR_COS_CANT", 1, "-", None, None, "cos(tail rotor cant)", lambda ac: math.cos(ac["tail_rotor"]["cant_rad"])),
+    Param("TR_SIN_CANT", 1, "-", None, None, "sin(tail rotor cant)", lambda ac: math.sin(ac["tail_rotor"]["cant_rad"])),
+    Param("HT_SIN_INC", 1, "-", None, None, "sin(tailplane incidence)", lambda ac: math.sin(ac["tailplane"]["incidence_rad"])),
+    Param("HT_COS_INC", 1, "-", None, None, "cos(tailplane incidence)", lambda ac: math.cos(ac["tailplane"]["incidence_rad"])),
+    Param("VF_SIN_INC", 1, "-", None, None, "sin(fin incidence)", lambda ac: math.sin(ac["fin"]["incidence_rad"])),
+    Param("VF_COS_INC", 1, "-", None, None, "cos(fin incidence)", lambda ac: math.cos(ac["fin"]["incidence_rad"])),
+)
+
+# Scenario settings, after the aircraft block; ``key`` names the ``SimOptions`` field.
+OPTIONS: tuple[Param, ...] = (
+    Param("GRAVITY", 1, "m/s^2", "gravity_mps2", "pos", "gravitational acceleration"),
+    Param("GROUND_ALT", 1, "m", "ground_altitude_m", "float", "ground elevation above sea level"),
+    Param("GROUND_EFFECT", 1, "-", "ground_effect", "bool", "1: Cheeseman-Bennett ground effect on; 0: off"),
+)
 # fmt: on
 
-PARAM_NAMES: tuple[str, ...] = (
-    "MR_R",
-    "MR_OMEGA",
-    "MR_NB",
-    "MR_SIGMA",
-    "MR_CHORD",
-    "MR_A0",
-    "MR_DELTA0",
-    "MR_DELTA2",
-    "MR_TWIST",
-    "MR_IBETA",
-    "MR_KBETA",
-    "MR_SHAFT_TILT",
-    "MR_X",
-    "MR_Y",
-    "MR_Z",
-    "MR_KTIP",
-    "TR_R",
-    "TR_OMEGA",
-    "TR_SIGMA",
-    "TR_A0",
-    "TR_DELTA0",
-    "TR_DELTA2",
-    "TR_TWIST",
-    "TR_LOCK",
-    "TR_TAN_DELTA3",
-    "TR_CANT",
-    "TR_BLOCKAGE",
-    "TR_X",
-    "TR_Y",
-    "TR_Z",
-    "FUS_HAS_TABLE",
-    "FUS_VREF",
-    "FUS_X0",
-    "FUS_Z0",
-    "FUS_M0",
-    "FUS_Y0",
-    "FUS_N0",
-    "FUS_FX",
-    "FUS_FY",
-    "FUS_FZ",
-    "FUS_ALPHA_MAX",
-    "HT_S",
-    "HT_A",
-    "HT_INC",
-    "HT_X",
-    "HT_Z",
-    "HT_ALPHA_STALL",
-    "HT_KDW",
-    "VF_S",
-    "VF_A",
-    "VF_INC",
-    "VF_X",
-    "VF_Z",
-    "VF_ALPHA_STALL",
-    "MASS",
-    "IXX",
-    "IYY",
-    "IZZ",
-    "IXZ",
-    "TRANS_LOSS",
-    "GRAVITY",
-    "GROUND_ALT",
-    "GROUND_EFFECT",
-    "MR_COS_TILT",
-    "MR_SIN_TILT",
-    "TR_COS_CANT",
-    "TR_SIN_CANT",
-    "HT_SIN_INC",
-    "HT_COS_INC",
-    "VF_SIN_INC",
-    "VF_COS_INC",
-)
-PARAM_SIZES: dict[str, int] = {'FUS_X0': 4, 'FUS_Z0': 4, 'FUS_M0': 4, 'FUS_Y0': 4, 'FUS_N0': 4}
+
+@dataclass(frozen=True)
+class SimOptions:
+    """The scenario settings of ``OPTIONS`` (not properties of the helicopter)."""
+
+    gravity_mps2: float = G0               # standard gravity (ISA)
+    ground_altitude_m: float = -1.0e4      # ground elevation; the default puts it far below
+    ground_effect: bool = True             # Cheeseman-Bennett model on
+
+
+def _offsets(tables) -> dict[str, int]:
+    out, k = {}, 0
+    for table in tables:
+        for p in table:
+            if p.name is not None:
+                out[p.name] = k
+                for j, c in enumerate(p.components):
+                    out[c] = k + j
+                k += p.slots
+    return out
+
+
+OFFSETS: dict[str, int] = _offsets((AIRCRAFT, OPTIONS))
+N_AIRCRAFT = sum(p.slots for p in AIRCRAFT)
+N_PARAMS = N_AIRCRAFT + sum(p.slots for p in OPTIONS)
+globals().update(OFFSETS)  # MR_R, MR_OMEGA, ...: the constants the kernels index with
+
+
+def schema() -> dict[str, dict[str, str]]:
+    """``{section: {key: kind}}`` of the aircraft file, from ``AIRCRAFT``."""
+    out: dict[str, dict[str, str]] = {}
+    for p in AIRCRAFT:
+        if p.key is not None:
+            section, key = p.key.split(".")
+            out.setdefault(section, {})[key] = p.kind
+    return out
+
+
+def pack(table, value_of: Callable[[Param], Any], out: np.ndarray) -> np.ndarray:
+    """Fill ``out`` (the table's slots, in order) with ``value_of(param)`` for each kernel row."""
+    k = 0
+    for p in table:
+        if p.name is None:
+            continue
+        v = np.atleast_1d(np.asarray(value_of(p), dtype=float))
+        if v.size != p.slots:
+            raise ValueError(f"parameter {p.name}: {v.size} values for {p.slots} slots")
+        out[k:k + p.slots] = v
+        k += p.slots
+    return out
+
+
+def describe() -> list[dict[str, Any]]:
+    """One row per parameter (name, offset, slots, unit, key, kind, description), for docs."""
+    rows = []
+    for block, table in (("aircraft", AIRCRAFT), ("options", OPTIONS)):
+        for p in table:
+            rows.append({"block": block, "name": p.name, "offset": OFFSETS.get(p.name) if p.name else None,
+                         "slots": p.slots, "unit": p.unit, "key": p.key, "kind": p.kind, "description": p.doc})
+    return rows

@@ -23,6 +23,7 @@ Everything is numba-compiled and works on scalars: no allocation on the hot path
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from numba import njit
 
@@ -248,6 +249,28 @@ def _solve3(a00, a01, a02, a10, a11, a12, a20, a21, a22, r0, r1, r2):
     return x0, x1, x2
 
 
+class RotorLoads(NamedTuple):
+    """Main-rotor results in hub (shaft) axes: forces x, y, z (N; z = -thrust), moments l, m, n
+    (N m; n = torque reaction), then thrust (N, up), power (W), torque (N m), uniform inflow
+    lambda0, coning beta0, flapping beta1c, beta1s (rad, hub axes), mu and CT."""
+
+    x: float
+    y: float
+    z: float
+    l: float
+    m: float
+    n: float
+    thrust: float
+    power: float
+    torque: float
+    lambda0: float
+    beta0: float
+    beta1c: float
+    beta1s: float
+    mu: float
+    ct: float
+
+
 @njit(cache=True, error_model="numpy")
 def main_rotor_loads(
     uh: float,
@@ -330,7 +353,7 @@ def main_rotor_loads(
     b1c = b1c_w * cw + b1s_w * sw
     b1s = b1s_w * cw - b1c_w * sw
     power = torque * om
-    return x, y, -thrust, lh, mh, torque, thrust, power, torque, lam0, b0, b1c, b1s, mu, ct
+    return RotorLoads(x, y, -thrust, lh, mh, torque, thrust, power, torque, lam0, b0, b1c, b1s, mu, ct)
 
 
 @njit(cache=True, error_model="numpy")

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from .. import parameters as ip
-from ..atmosphere import G0, RHO0
+from ..atmosphere import RHO0
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -28,46 +28,8 @@ else:  # pragma: no cover
 
 BUNDLED = ("bo105", "uh60a")
 
-# kind: "float" (finite), "pos" (> 0), "nonneg" (>= 0), "frac" ([0, 1)), "int" (positive
-# integer), "str", "vecN" (N finite floats), "range" ([min, max] with min < max).
-SCHEMA: dict[str, dict[str, str]] = {
-    "meta": {"name": "str", "description": "str"},
-    "main_rotor": {
-        "radius_m": "pos", "omega_rad_s": "pos", "blades": "int", "chord_m": "pos",
-        "lift_slope_per_rad": "pos", "delta0": "nonneg", "delta2": "nonneg", "twist_rad": "float",
-        "flap_inertia_kg_m2": "pos", "lock_number": "pos", "hub_stiffness_Nm_per_rad": "nonneg",
-        "hinge_offset_ratio": "frac", "shaft_tilt_rad": "float", "hub_position_m": "vec3",
-        "induced_power_factor": "pos",
-    },
-    "tail_rotor": {
-        "radius_m": "pos", "omega_rad_s": "pos", "blades": "int", "chord_m": "pos",
-        "lift_slope_per_rad": "pos", "delta0": "nonneg", "delta2": "nonneg", "twist_rad": "float",
-        "lock_number": "nonneg", "delta3_rad": "float", "cant_rad": "float", "fin_blockage": "frac",
-        "hub_position_m": "vec3",
-    },
-    "fuselage": {
-        "model": "str", "reference_speed_mps": "pos", "angle_limit_rad": "pos",
-        "X_poly": "vec4", "Z_poly": "vec4", "M_poly": "vec4", "Y_poly": "vec4", "N_poly": "vec4",
-        "drag_area_m2": "vec3",
-    },
-    "tailplane": {
-        "area_m2": "nonneg", "lift_slope_per_rad": "nonneg", "incidence_rad": "float",
-        "position_m": "vec2", "stall_rad": "pos", "downwash_factor": "nonneg",
-    },
-    "fin": {
-        "area_m2": "nonneg", "lift_slope_per_rad": "nonneg", "incidence_rad": "float",
-        "position_m": "vec2", "stall_rad": "pos",
-    },
-    "mass": {
-        "mass_kg": "pos", "Ixx_kg_m2": "pos", "Iyy_kg_m2": "pos", "Izz_kg_m2": "pos",
-        "Ixz_kg_m2": "float",
-    },
-    "powerplant": {"transmission_loss": "frac", "max_power_W": "pos"},
-    "controls": {
-        "theta0_rad": "range", "theta1s_rad": "range", "theta1c_rad": "range",
-        "theta0T_rad": "range",
-    },
-}
+# {section: {key: validation kind}}, made from the one parameter table (physics.parameters)
+SCHEMA: dict[str, dict[str, str]] = ip.schema()
 # Keys of which exactly one of each pair must be given.
 ALTERNATIVES = {
     "main_rotor": (
@@ -261,79 +223,31 @@ def load_aircraft(name_or_path: "str | Path | Aircraft") -> Aircraft:
     return _validate(raw, src)
 
 
+def pack_aircraft(aircraft: Aircraft) -> np.ndarray:
+    """The aircraft block (``parameters.N_AIRCRAFT``,) of the kernel parameter vector."""
+
+    def value(p: ip.Param):
+        if p.derive is not None:
+            return p.derive(aircraft)
+        section, key = p.key.split(".")
+        return aircraft.data[section][key]
+
+    return ip.pack(ip.AIRCRAFT, value, np.zeros(ip.N_AIRCRAFT))
+
+
+def pack_options(options: ip.SimOptions) -> np.ndarray:
+    """The options block of the kernel parameter vector (gravity, ground, ground effect)."""
+    return ip.pack(ip.OPTIONS, lambda p: float(getattr(options, p.key)), np.zeros(ip.N_PARAMS - ip.N_AIRCRAFT))
+
+
 def pack_params(
     aircraft: Aircraft, ground_altitude_m: float = -1.0e4, ground_effect: bool = True
 ) -> np.ndarray:
-    """The flat float64 parameter vector (``params.N_PARAMS``,) the kernels read.
+    """The flat float64 parameter vector (``parameters.N_PARAMS``,) the kernels read: the
+    aircraft block, then the scenario options.
 
     ``ground_altitude_m``: ground elevation (m above sea level); the default puts the ground
     far below (no ground effect). ``ground_effect``: Cheeseman-Bennett model on/off.
     """
-    d = aircraft.data
-    mr, tr, fu, ht, vf, ms, pp = (
-        d["main_rotor"], d["tail_rotor"], d["fuselage"], d["tailplane"], d["fin"], d["mass"],
-        d["powerplant"],
-    )
-    p = np.zeros(ip.N_PARAMS)
-    p[ip.MR_R] = mr["radius_m"]
-    p[ip.MR_OMEGA] = mr["omega_rad_s"]
-    p[ip.MR_NB] = mr["blades"]
-    p[ip.MR_SIGMA] = aircraft.solidity
-    p[ip.MR_CHORD] = mr["chord_m"]
-    p[ip.MR_A0] = mr["lift_slope_per_rad"]
-    p[ip.MR_DELTA0] = mr["delta0"]
-    p[ip.MR_DELTA2] = mr["delta2"]
-    p[ip.MR_TWIST] = mr["twist_rad"]
-    p[ip.MR_IBETA] = aircraft.flap_inertia_kg_m2
-    p[ip.MR_KBETA] = aircraft.hub_stiffness_Nm_per_rad
-    p[ip.MR_SHAFT_TILT] = mr["shaft_tilt_rad"]
-    p[ip.MR_X], p[ip.MR_Y], p[ip.MR_Z] = mr["hub_position_m"]
-    p[ip.MR_KTIP] = mr["induced_power_factor"]
-    p[ip.TR_R] = tr["radius_m"]
-    p[ip.TR_OMEGA] = tr["omega_rad_s"]
-    p[ip.TR_SIGMA] = tr["blades"] * tr["chord_m"] / (math.pi * tr["radius_m"])
-    p[ip.TR_A0] = tr["lift_slope_per_rad"]
-    p[ip.TR_DELTA0] = tr["delta0"]
-    p[ip.TR_DELTA2] = tr["delta2"]
-    p[ip.TR_TWIST] = tr["twist_rad"]
-    p[ip.TR_LOCK] = tr["lock_number"]
-    p[ip.TR_TAN_DELTA3] = math.tan(tr["delta3_rad"])
-    p[ip.TR_CANT] = tr["cant_rad"]
-    p[ip.TR_BLOCKAGE] = tr["fin_blockage"]
-    p[ip.TR_X], p[ip.TR_Y], p[ip.TR_Z] = tr["hub_position_m"]
-    p[ip.FUS_HAS_TABLE] = 1.0 if fu["model"] == "table" else 0.0
-    p[ip.FUS_VREF] = fu["reference_speed_mps"]
-    for base, key in ((ip.FUS_X0, "X_poly"), (ip.FUS_Z0, "Z_poly"), (ip.FUS_M0, "M_poly"),
-                      (ip.FUS_Y0, "Y_poly"), (ip.FUS_N0, "N_poly")):
-        p[base:base + 4] = fu[key]
-    p[ip.FUS_FX], p[ip.FUS_FY], p[ip.FUS_FZ] = fu["drag_area_m2"]
-    p[ip.FUS_ALPHA_MAX] = fu["angle_limit_rad"]
-    p[ip.HT_S] = ht["area_m2"]
-    p[ip.HT_A] = ht["lift_slope_per_rad"]
-    p[ip.HT_INC] = ht["incidence_rad"]
-    p[ip.HT_X], p[ip.HT_Z] = ht["position_m"]
-    p[ip.HT_ALPHA_STALL] = ht["stall_rad"]
-    p[ip.HT_KDW] = ht["downwash_factor"]
-    p[ip.VF_S] = vf["area_m2"]
-    p[ip.VF_A] = vf["lift_slope_per_rad"]
-    p[ip.VF_INC] = vf["incidence_rad"]
-    p[ip.VF_X], p[ip.VF_Z] = vf["position_m"]
-    p[ip.VF_ALPHA_STALL] = vf["stall_rad"]
-    p[ip.MASS] = ms["mass_kg"]
-    p[ip.IXX] = ms["Ixx_kg_m2"]
-    p[ip.IYY] = ms["Iyy_kg_m2"]
-    p[ip.IZZ] = ms["Izz_kg_m2"]
-    p[ip.IXZ] = ms["Ixz_kg_m2"]
-    p[ip.TRANS_LOSS] = pp["transmission_loss"]
-    p[ip.GRAVITY] = G0
-    p[ip.GROUND_ALT] = float(ground_altitude_m)
-    p[ip.GROUND_EFFECT] = 1.0 if ground_effect else 0.0
-    p[ip.MR_COS_TILT] = math.cos(mr["shaft_tilt_rad"])
-    p[ip.MR_SIN_TILT] = math.sin(mr["shaft_tilt_rad"])
-    p[ip.TR_COS_CANT] = math.cos(tr["cant_rad"])
-    p[ip.TR_SIN_CANT] = math.sin(tr["cant_rad"])
-    p[ip.HT_SIN_INC] = math.sin(ht["incidence_rad"])
-    p[ip.HT_COS_INC] = math.cos(ht["incidence_rad"])
-    p[ip.VF_SIN_INC] = math.sin(vf["incidence_rad"])
-    p[ip.VF_COS_INC] = math.cos(vf["incidence_rad"])
-    return p
+    opts = ip.SimOptions(ground_altitude_m=float(ground_altitude_m), ground_effect=bool(ground_effect))
+    return np.concatenate([pack_aircraft(aircraft), pack_options(opts)])
