@@ -8,17 +8,11 @@ Layers (each imports only downward, see ``docs/architecture.md``): ``heligym.phy
 
 from __future__ import annotations
 
-from importlib import metadata as _metadata
-
 from . import _compat
+from ._version import __version__
 from .analysis.linearize import LinearModel, linearize, linearize_full
 from .analysis.trim import TrimError, TrimResult, trim, trim_sweep
 from .physics.aircraft import Aircraft, AircraftError, load_aircraft, pack_params
-
-try:
-    __version__ = _metadata.version("heligym")
-except _metadata.PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0+unknown"
 
 _compat.install()
 

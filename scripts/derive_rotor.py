@@ -1,6 +1,6 @@
 """Derive the quasi-steady blade-element rotor coefficients in closed form (sympy).
 
-Writes ``heligym/_rotor_bet.py``: the azimuth-averaged thrust, hub in-plane forces and torque,
+Writes ``heligym/physics/_rotor_bet.py``: the azimuth-averaged thrust, hub in-plane forces and torque,
 and the first-harmonic flap harmonic balance, for a rigid blade with a centre spring, linear
 twist, uniform inflow and first-harmonic cyclic, in hub-wind axes.
 
@@ -122,7 +122,7 @@ def main() -> None:
         f"    return {sp.pycode(ct)}",
     ]
     assert not ct.has(b0, b1c, b1s, lc, th1c, q)
-    out = pathlib.Path(__file__).resolve().parents[1] / "heligym" / "_rotor_bet.py"
+    out = pathlib.Path(__file__).resolve().parents[1] / "heligym" / "physics" / "_rotor_bet.py"
     out.write_text("\n".join(lines) + "\n")
     print("wrote", out)
     print("CT/(sigma a/2) =", sp.factor_terms(ct))

@@ -2,7 +2,7 @@
 
 import sys
 
-from agents.cli import main
+from heligym.cli import main
 
 if __name__ == "__main__":
     sys.exit(main(["eval", *sys.argv[1:]]))

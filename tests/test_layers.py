@@ -1,0 +1,97 @@
+"""The layering of docs/architecture.md, checked on the source: every import (top-level or
+inside a function) of every module in heligym/ and agents/ goes downward only."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+# layer rank: a module may import heligym modules of its own or a lower rank only
+RANK = {"heligym._version": 0, "heligym.physics": 0, "heligym.wind": 1, "heligym.analysis": 2, "heligym.envs": 3,
+        "heligym.cli": 4, "heligym": 5, "agents": 6}
+# third-party packages a layer must never import
+FORBIDDEN = {
+    "heligym._version": {"numpy", "gymnasium", "agents"},
+    "heligym.physics": {"gymnasium", "matplotlib", "pygame", "torch", "stable_baselines3", "agents"},
+    "heligym.wind": {"gymnasium", "matplotlib", "pygame", "torch", "stable_baselines3", "agents"},
+    "heligym.analysis": {"gymnasium", "pygame", "torch", "stable_baselines3", "agents"},
+    "heligym.envs": {"torch", "stable_baselines3", "agents", "matplotlib"},
+    "heligym.cli": {"torch", "stable_baselines3", "agents"},
+    "heligym": {"torch", "stable_baselines3", "agents"},
+    "agents": set(),
+}
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def _layer(module: str) -> str:
+    best = ""
+    for layer in RANK:
+        if (module == layer or module.startswith(layer + ".")) and len(layer) > len(best):
+            best = layer
+    return best
+
+
+def _imports(path: Path) -> list[tuple[int, str]]:
+    """(line, absolute module) of every import in the file, relative ones resolved."""
+    mod = _module_name(path)
+    package = mod if path.name == "__init__.py" else mod.rpartition(".")[0]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            out += [(node.lineno, a.name) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - (node.level - 1)]
+                target = ".".join(base + ([node.module] if node.module else []))
+                if node.module is None:  # from . import x, y: each name may be a module
+                    out += [(node.lineno, f"{target}.{a.name}") for a in node.names]
+                    continue
+            else:
+                target = node.module
+            out.append((node.lineno, target))
+    return out
+
+
+def _sources():
+    for top in ("heligym", "agents"):
+        yield from sorted((ROOT / top).rglob("*.py"))
+
+
+def test_every_module_belongs_to_a_layer():
+    for path in _sources():
+        assert _layer(_module_name(path)), f"{path} is in no layer of {tuple(RANK)}"
+
+
+def test_imports_go_downward_only():
+    bad = []
+    for path in _sources():
+        mod = _module_name(path)
+        layer = _layer(mod)
+        for line, target in _imports(path):
+            top = target.split(".")[0]
+            if top in FORBIDDEN[layer]:
+                bad.append(f"{path.relative_to(ROOT)}:{line} ({layer}) imports {target}")
+            target_layer = _layer(target)
+            if target_layer and RANK[target_layer] > RANK[layer]:
+                bad.append(f"{path.relative_to(ROOT)}:{line} ({layer}) imports upward {target} ({target_layer})")
+    assert not bad, "\n".join(bad)
+
+
+def test_the_checker_sees_an_upward_import(tmp_path):
+    """The parser resolves relative imports: a physics module importing the envs is caught."""
+    fake = ROOT / "heligym" / "physics" / "_layer_probe.py"
+    fake.write_text("from ..envs import HeliEnv\nimport gymnasium\n")
+    try:
+        found = [t for _, t in _imports(fake)]
+        assert found == ["heligym.envs", "gymnasium"]
+        assert RANK[_layer(found[0])] > RANK[_layer(_module_name(fake))]
+    finally:
+        fake.unlink()
