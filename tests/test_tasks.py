@@ -3,8 +3,10 @@ single and the vector env through the same compiled step, with the physics untou
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 import math
+import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -19,10 +21,24 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "altitude_
 
 @pytest.fixture(scope="module")
 def altitude_task():
-    spec = importlib.util.spec_from_file_location("altitude_hold_task", EXAMPLE)
+    """The example as a user would have it: a module on the path (its kernel is cached)."""
+    sys.path.insert(0, str(EXAMPLE.parent))
+    try:
+        return importlib.import_module("altitude_hold_task").ALTITUDE_HOLD
+    finally:
+        sys.path.remove(str(EXAMPLE.parent))
+
+
+def test_a_task_from_a_bare_file_path_compiles_uncached(tmp_path):
+    copy = tmp_path / "my_task_file.py"  # its own file: numba caches functions by file
+    copy.write_text(EXAMPLE.read_text())
+    spec = importlib.util.spec_from_file_location("my_task_file", copy)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    return mod.ALTITUDE_HOLD
+    env = HeliEnv(task=mod.ALTITUDE_HOLD)
+    _, info = env.reset(seed=0)
+    _, r, _, _, _ = env.step(info["trim_action"])
+    assert r == pytest.approx(1.0, abs=1e-6)
 
 
 def test_example_task_runs_with_its_own_spaces_reward_and_termination(altitude_task):

@@ -6,7 +6,6 @@ field and the value) and returns a frozen ``EnvConfig`` shared by the single and
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -14,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..physics.aircraft import Aircraft, load_aircraft
+from ..physics.checks import check_number
 from ..wind import WindConfig, parse_wind
 from .task import Task
 
@@ -62,13 +62,7 @@ def positive_int(name: str, value: Any) -> int:
 
 
 def finite(name: str, value: Any, positive: bool = False, nonneg: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name}={value!r} must be a number")
-    v = float(value)
-    if not math.isfinite(v) or (positive and v <= 0) or (nonneg and v < 0):
-        cond = "positive" if positive else "non-negative" if nonneg else "finite"
-        raise ValueError(f"{name}={value!r} must be finite and {cond}")
-    return v
+    return check_number(name, value, positive=positive, nonneg=nonneg)
 
 
 def _range(name: str, rng: Any) -> tuple[float, float] | None:

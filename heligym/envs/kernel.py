@@ -9,7 +9,8 @@ fastmath both give identical floating-point results. A new task therefore never 
 file or the physics.
 
 numba caches each binding under a name that carries a hash of the task functions' source, so
-editing a task's reward recompiles its kernel instead of loading a stale one.
+editing a task's reward recompiles its kernel instead of loading a stale one; a task whose
+module a new process cannot import (loaded from a bare file path) is compiled uncached.
 
 Termination codes: 0 running, k > 0 the task's ``termination_reasons[k - 1]``, and negative
 for a physics failure: ``-STATUS_NONFINITE`` or ``-STATUS_DIVERGED`` (the row keeps its last
@@ -19,8 +20,10 @@ good state, so its observation stays finite).
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import inspect
 import re
+import sys
 import types
 from typing import NamedTuple
 
@@ -63,12 +66,23 @@ class TaskKernels(NamedTuple):
     observe: object        # _env_observe
 
 
-def _bind(template, name: str, functions: dict, parallel: bool):
+def _bind(template, name: str, functions: dict, parallel: bool, cache: bool):
     f = types.FunctionType(template.__code__, {**template.__globals__, **functions}, name)
     f.__qualname__ = name
     f.__module__ = template.__module__
     f.__doc__ = template.__doc__
-    return njit(cache=True, parallel=parallel, error_model="numpy")(f)
+    return njit(cache=cache, parallel=parallel, error_model="numpy")(f)
+
+
+def _importable(module_name: str) -> bool:
+    """Whether a new process can import ``module_name`` (a cached kernel refers to the task's
+    functions by module; a task loaded from a bare file path is compiled uncached)."""
+    mod = sys.modules.get(module_name)
+    try:
+        spec = importlib.util.find_spec(module_name)
+    except (ImportError, ValueError):
+        return False
+    return spec is not None and mod is not None and getattr(mod.__spec__, "origin", None) == spec.origin
 
 
 _KERNELS: dict[str, TaskKernels] = {}
@@ -90,10 +104,11 @@ def compile_task_kernels(observe, reward, terminate) -> TaskKernels:
         return _KERNELS[digest]
     stem = re.sub(r"\W", "_", getattr(observe.py_func, "__module__", "task")) + "_" + digest
     fns = {"observe": observe, "reward": reward, "terminate": terminate}
+    cache = all(_importable(fn.py_func.__module__) for fn in fns.values())
     kernels = TaskKernels(
-        _bind(_env_step, f"env_step_{stem}", fns, parallel=False),
-        _bind(_env_step, f"env_step_parallel_{stem}", fns, parallel=True),
-        _bind(_env_observe, f"env_observe_{stem}", fns, parallel=False),
+        _bind(_env_step, f"env_step_{stem}", fns, parallel=False, cache=cache),
+        _bind(_env_step, f"env_step_parallel_{stem}", fns, parallel=True, cache=cache),
+        _bind(_env_observe, f"env_observe_{stem}", fns, parallel=False, cache=cache),
     )
     _KERNELS[digest] = kernels
     return kernels

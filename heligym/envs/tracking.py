@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from ..physics import conventions as cv
+from ..physics.checks import check_number
 from ..wind import random_gust_recipe
 from .task import EpisodeStart, Task
 
@@ -165,13 +166,6 @@ def terminate(x, aux, row):
     return NOT_DONE
 
 
-def _finite_option(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(float(value)) or float(value) <= 0:
-        raise ValueError(f"{name}={value!r} must be a finite positive number")
-    return float(value)
-
-
 def check_options(opts: dict) -> dict:
     """Validate the tracking options (errors name the keyword and the value)."""
     w = np.asarray(opts["reward_weights"], dtype=float)
@@ -183,7 +177,7 @@ def check_options(opts: dict) -> dict:
         raise ValueError(f"reward scales={tuple(opts['reward_scales'])} must be {N_TERMS} positive numbers")
     out = dict(opts, reward_weights=tuple(w.tolist()), reward_scales=tuple(s.tolist()))
     for k in ("max_attitude_deg", "max_distance_m", "min_height_m"):
-        out[k] = _finite_option(k, opts[k])
+        out[k] = check_number(k, opts[k], positive=True)
     return out
 
 

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from ..physics.checks import check_number
 from ..physics.units import FT_TO_M
 from .turbulence import EXCEEDANCE_SIGMA_FTPS, W20_KT
 
@@ -79,13 +80,7 @@ class WindConfig:
 
 
 def _num(where: str, value: Any, positive: bool = False, nonneg: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise WindError(f"{where}={value!r} must be a number")
-    v = float(value)
-    if not math.isfinite(v) or (positive and v <= 0) or (nonneg and v < 0):
-        cond = " and positive" if positive else " and non-negative" if nonneg else ""
-        raise WindError(f"{where}={value!r} must be finite{cond}")
-    return v
+    return check_number(where, value, positive=positive, nonneg=nonneg, error=WindError, type_error=WindError)
 
 
 def _keys(where: str, d: Any, allowed: tuple[str, ...]) -> dict:
