@@ -1,5 +1,8 @@
-"""The ``heligym`` command: heligym's own subcommands plus ``fly`` and ``eval`` and ``train``
-(agents need this package; ``heligym`` itself never imports it).
+"""The ``fly``, ``eval`` and ``train`` commands of the ``heligym`` program, a plugin.
+
+``add_agent_commands`` is the entry point ``agents`` of the group ``heligym.commands``
+(``pyproject.toml``): ``heligym.cli.main`` finds it with ``importlib.metadata`` and adds these
+commands to its own (agents need heligym; ``heligym`` itself never imports this package).
 
 ``heligym fly AGENT [ENV_ID] [--seconds T] [--seed S] [--speed-kt V] [--gust-mps A]
 [--gust-direction DIR] [--gust-length-m L | --gust-duration-s D] [--gust-start-s S]
@@ -12,7 +15,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from heligym import cli as core
+from heligym.wind import random_gust_recipe
 
 from . import AGENTS, PRETRAINED
 from .evaluate import evaluate
@@ -48,9 +51,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
     if args.speed_kt is not None:
         kw["speed_kt"] = args.speed_kt
     if args.intensity is not None:
-        kw["wind"] = {"turbulence": {"model": "dryden", "intensity": args.intensity},
-                      "random_gusts": {"count": (1, 3), "amplitude_mps": (1.0, 4.0), "length_m": (15.0, 60.0),
-                                       "start_s": (2.0, max(2.0, args.seconds - 5.0))}}
+        kw["wind"] = random_gust_recipe(args.intensity, model="dryden", start_s=(2.0, max(2.0, args.seconds - 5.0)))
     res = evaluate(args.agent, args.env, episodes=args.episodes, seed=args.seed, video_dir=args.video, **kw)
     rows = [("return", f"{res['return']:.1f} +- {res['return_std']:.1f}"),
             ("success rate", f"{100 * res['success_rate']:.0f} %"),
@@ -80,7 +81,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def add_agent_commands(sub) -> None:
-    """Add ``fly`` to heligym's subparsers."""
+    """Add ``fly``, ``eval`` and ``train`` to heligym's subparsers (the plugin entry point)."""
     f = sub.add_parser("fly", help="fly one episode of a baseline agent (summary and plot)")
     names = ", ".join(sorted(AGENTS) + sorted(PRETRAINED))
     f.add_argument("agent", help=f"agent ({names}) or a saved model directory")
@@ -125,8 +126,11 @@ def add_agent_commands(sub) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``heligym`` console script."""
-    return core.main(argv, extra=add_agent_commands)
+    """The ``heligym`` command line, for old callers: ``heligym.cli.main(argv)`` (which adds
+    these commands itself, as an installed plugin)."""
+    from heligym.cli import main as heligym_main
+
+    return heligym_main(argv)
 
 
 if __name__ == "__main__":

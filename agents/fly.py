@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -10,10 +9,9 @@ import gymnasium as gym
 import numpy as np
 
 import heligym  # noqa: F401  (registers the environments)
+from heligym.physics.units import KT_TO_MPS
 
 from . import make_agent
-
-KT = 1852.0 / 3600.0
 
 
 @dataclass
@@ -44,7 +42,7 @@ class Episode:
             "mean_reward": float(self.rewards.mean()),
             "max_position_error_m": float(dist.max()), "rms_position_error_m": float(np.sqrt((dist**2).mean())),
             "max_altitude_error_m": float(np.abs(self.pos_err[:, 2]).max()),
-            "max_airspeed_error_kt": float(np.abs(self.airspeed - self.target_speed).max() / KT),
+            "max_airspeed_error_kt": float(np.abs(self.airspeed - self.target_speed).max() / KT_TO_MPS),
             "max_attitude_change_deg": float(np.degrees(np.abs(datt).max())),
             "max_wind_mps": float(np.linalg.norm(self.wind, axis=1).max()),
         }
@@ -128,6 +126,3 @@ def gust_wind(amplitude_mps: float, direction: str, length_m: float | None, dura
         wind["turbulence"] = {"model": "dryden", "intensity": turbulence}
     return wind or None
 
-
-def _fmt(v) -> str:
-    return f"{v:.3f}" if isinstance(v, float) and math.isfinite(v) else str(v)

@@ -1,8 +1,8 @@
-"""``python -m heligym``: the command line of ``heligym.cli``."""
+"""``python -m heligym``: exactly the ``heligym`` console script (``heligym.cli.main``)."""
 
 import sys
 
-from .cli import main
+from heligym.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,4 +1,5 @@
-"""Command line: ``heligym trim``, ``heligym linearize``, ``heligym gust`` and ``heligym aircraft``.
+"""Command line: ``heligym trim``, ``heligym linearize``, ``heligym gust`` and ``heligym aircraft``,
+plus the commands of installed plugins (entry-point group ``heligym.commands``).
 
 Examples::
 
@@ -9,7 +10,16 @@ Examples::
     heligym aircraft
 
 Bad input (unknown aircraft, untrimmable condition, invalid number) prints
-``heligym: error: <message>`` to stderr and returns exit code 2.
+``heligym: error: <message>`` to stderr and returns exit code 2. ``heligym --version`` prints
+``heligym <version>``.
+
+Plugins: every entry point of the group ``heligym.commands`` (``importlib.metadata``) loads a
+callable ``add(subparsers)`` that adds its subcommands to the same parser (the ``agents``
+package adds ``fly``, ``eval`` and ``train``; this package never imports it). A plugin that
+fails to load or to add its commands is skipped with a one-line warning on stderr.
+
+This module holds the argparse front end, the text tables and the JSON/CSV writers only; the
+figures are drawn by ``heligym.analysis.plots`` (``plot_trim_sweep`` is re-exported here).
 """
 
 from __future__ import annotations
@@ -19,13 +29,19 @@ import csv
 import json
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from importlib import metadata
 from pathlib import Path
 
-from .physics.aircraft import BUNDLED, AircraftError, load_aircraft
-from .analysis.gust import MC_COLUMNS, SUMMARY_COLUMNS, gust_response, monte_carlo, monte_carlo_rows
+from ._version import __version__  # heligym.__version__ (package metadata)
+from .analysis.gust import SUMMARY_COLUMNS, gust_response
 from .analysis.linearize import LinearModel, linearize
-from .analysis.trim import TrimError, TrimResult, trim, trim_sweep
+from .analysis.monte_carlo import MC_COLUMNS, monte_carlo, monte_carlo_rows
+from .analysis.plots import plot_trim_sweep  # also re-exported: its old home
+from .analysis.trim import TrimError, trim, trim_sweep
+from .physics.aircraft import BUNDLED, AircraftError, load_aircraft
+
+PLUGIN_GROUP = "heligym.commands"  # entry points: callables add(subparsers)
 
 # Columns of the printed trim table (keys of TrimResult.summary(); units in the names).
 TRIM_COLUMNS = (
@@ -93,78 +109,6 @@ def _write_csv(path: str, columns: Sequence[str], rows: Sequence[dict]) -> None:
         w = csv.DictWriter(f, fieldnames=list(columns))
         w.writeheader()
         w.writerows(rows)
-
-
-def plot_trim_sweep(results: Sequence[TrimResult], path: "str | Path", reference: bool | None = None) -> Path:
-    """Write a PNG of a trim sweep: six panels (controls, attitude, power) vs airspeed.
-
-    ``reference``: overlay the published Bo105 data of ``heligym.reference_data`` (None: when
-    the aircraft is ``bo105``). Uses matplotlib's Agg canvas (no pyplot, no display needed).
-    """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    from .reference_data import BO105_TRIM_REFERENCE
-
-    if not results:
-        raise ValueError("plot_trim_sweep needs at least one trim result")
-    rows = [r.summary() for r in results]
-    name = results[0].aircraft
-    if reference is None:
-        reference = name == "bo105"
-    v = [r["speed_kt"] for r in rows]
-    fig = Figure(figsize=(12.0, 7.5), layout="constrained")
-    FigureCanvasAgg(fig)
-    axes = fig.subplots(2, 3, sharex=True).ravel()
-    dig = BO105_TRIM_REFERENCE["trim_digitized_vs_speed"]
-    hsim = BO105_TRIM_REFERENCE["trim_attitudes_helisim_0_140kt"]
-    hover = BO105_TRIM_REFERENCE["trim_hover_CR3144"]
-    model = dict(color="C0", lw=1.8, marker=".", ms=5)
-    pad = dict(ls="none", marker="o", mfc="none", color="k", ms=5, label="Padfield figs (digitized)")
-    cr = dict(ls="none", marker="s", color="C3", ms=6, label="NASA CR-3144 (hover)")
-    panels = (
-        ("theta0_deg", r"collective $\theta_0$ [deg]", "theta0_deg", "theta_MR_deg"),
-        ("theta1s_deg", r"longitudinal cyclic $\theta_{1s}$ [deg]", "theta1s_deg", None),
-        ("theta1c_deg", r"lateral cyclic $\theta_{1c}$ [deg]", "theta1c_deg", None),
-        ("theta0T_deg", r"tail rotor collective $\theta_{0T}$ [deg]", "theta0T_deg", "theta_TR_deg"),
-    )
-    for ax, (key, label, ref_key, hover_key) in zip(axes, panels):
-        ax.plot(v, [r[key] for r in rows], label=f"heligym {name}", **model)
-        if reference:
-            ax.plot(dig[ref_key]["V_kt"], dig[ref_key]["val"], **pad)
-            if hover_key:
-                ax.plot([0.0], [hover[hover_key]], **cr)
-        ax.set_ylabel(label)
-    ax = axes[4]
-    ax.plot(v, [r["pitch_deg"] for r in rows], label=r"heligym pitch $\Theta$", **model)
-    ax.plot(v, [r["roll_deg"] for r in rows], label=r"heligym roll $\Phi$", **{**model, "color": "C1"})
-    if reference:
-        ax.plot(hsim["V_kt"], hsim["Theta_deg"], ls="--", color="C0", marker="^", ms=5,
-                label=r"Helisim (from A matrices) $\Theta$")
-        ax.plot(hsim["V_kt"], hsim["Phi_deg"], ls="--", color="C1", marker="^", ms=5,
-                label=r"Helisim (from A matrices) $\Phi$")
-        ax.plot(dig["Theta_deg"]["V_kt"], dig["Theta_deg"]["val"],
-                **{**pad, "label": pad["label"] + r" $\Theta$"})
-        ax.plot([0.0, 0.0], [hover["Theta_deg"], hover["Phi_deg"]], **cr)
-    ax.set_ylabel(r"pitch $\Theta$, roll $\Phi$ [deg]")
-    ax = axes[5]
-    ax.plot(v, [r["power_kW"] for r in rows], label="heligym total", **model)
-    ax.plot(v, [r["power_main_rotor_kW"] for r in rows], label="heligym main rotor",
-            **{**model, "ls": ":", "marker": None})
-    if reference:
-        ax.plot(dig["power_kW"]["V_kt"], dig["power_kW"]["val"], **pad)
-    ax.set_ylabel("power [kW]")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
-    for ax in axes[3:]:
-        ax.set_xlabel("true airspeed [kt]")
-    cond = results[0]
-    fig.suptitle(f"{name} trim vs airspeed (climb {cond.climb_rate_mps:g} m/s, altitude "
-                 f"{cond.altitude_m:g} m, sideslip {cond.sideslip_deg:g} deg)")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    return path
 
 
 def _no_trim(ac_name: str, speeds: Sequence[float]) -> TrimError:
@@ -276,7 +220,7 @@ def _direction_arg(text: str):
 
 def cmd_gust(args: argparse.Namespace) -> int:
     """``heligym gust``: open-loop discrete-gust response (table, CSV, PNG, JSON), or with
-    ``--monte-carlo N`` turbulence runs of the vector env (RMS/peak percentile table, JSON)."""
+    ``--monte-carlo N`` seeded open-loop turbulence runs (RMS/peak percentile table, JSON)."""
     if args.seconds is not None and not (math.isfinite(args.seconds) and args.seconds > 0):
         raise ValueError(f"--seconds={args.seconds!r} must be a positive number")
     if args.monte_carlo is not None:
@@ -361,14 +305,14 @@ def _add_gust_parser(sub, aircraft_help: str) -> None:
     g = sub.add_parser("gust", help="open-loop response to a discrete gust, or --monte-carlo turbulence runs",
                        description="Trim, then fly open loop (controls held at trim) through a discrete gust "
                        "in calm air: prints the peak changes of the nonlinear and the linearized model. With "
-                       "--monte-carlo N: N seeded turbulence runs of the vector GustRejection-v0 env at the trim "
-                       "action, RMS/peak deviation percentiles.")
+                       "--monte-carlo N: N seeded turbulence runs with the controls held at the trim, RMS/peak "
+                       "deviation percentiles.")
     g.add_argument("aircraft", help=aircraft_help)
     g.add_argument("--speed-kt", type=float, default=80.0, metavar="V", help="true airspeed, kt (default 80)")
     g.add_argument("--altitude-m", type=float, default=None, metavar="H", help="altitude (ISA), m (default 0)")
     g.add_argument("--height-agl-m", type=float, default=None, metavar="H",
                    help="height above ground, m (gust run: ground effect; default none. --monte-carlo: the "
-                   "env's height, default 100 in forward flight, 20 in hover)")
+                   "flight's height, default 100 in forward flight, 20 in hover)")
     g.add_argument("--shape", choices=GUST_SHAPES, default=None, help="gust shape (default 1-cosine)")
     g.add_argument("--amplitude-mps", type=float, default=None, metavar="A", help="gust amplitude, m/s (default 1)")
     g.add_argument("--direction", default=None, metavar="DIR",
@@ -394,17 +338,44 @@ def _add_gust_parser(sub, aircraft_help: str) -> None:
     g.add_argument("--model", choices=TURBULENCE_MODELS, default=None,
                    help="--monte-carlo turbulence model (default dryden)")
     g.add_argument("--seed", type=int, default=None, metavar="S",
-                   help="--monte-carlo first seed (sub-env i: S + i; default 0)")
+                   help="--monte-carlo first seed (run i: S + i; default 0)")
     g.set_defaults(func=cmd_gust)
 
 
-def build_parser(extra=None) -> argparse.ArgumentParser:
-    """The argument parser with the ``trim``, ``linearize``, ``gust`` and ``aircraft`` subcommands.
+def _warn(message: str) -> None:
+    """One line on stderr (newlines in ``message`` folded)."""
+    print("heligym: warning: " + " ".join(str(message).split()), file=sys.stderr)
 
-    ``extra(subparsers)`` may add more subcommands (the ``agents`` package adds ``fly``; this
-    package never imports it).
+
+def plugin_commands() -> list[tuple[str, Callable]]:
+    """The installed plugins: ``(name, add)`` per entry point of ``heligym.commands`` that loads.
+
+    A plugin whose import fails is skipped with a one-line warning on stderr naming it.
+    """
+    out = []
+    for ep in sorted(metadata.entry_points(group=PLUGIN_GROUP), key=lambda e: e.name):
+        try:
+            add = ep.load()
+        except Exception as exc:  # any failure of a plugin's import: skip it
+            _warn(f"skipping plugin {ep.name!r} ({ep.value}): {type(exc).__name__}: {exc}")
+            continue
+        if not callable(add):
+            _warn(f"skipping plugin {ep.name!r} ({ep.value}): not a callable add(subparsers)")
+            continue
+        out.append((ep.name, add))
+    return out
+
+
+def build_parser(extra: Callable | None = None, plugins: bool = True) -> argparse.ArgumentParser:
+    """The argument parser with the ``trim``, ``linearize``, ``gust`` and ``aircraft`` subcommands,
+    ``--version``, and (``plugins``) the commands of every installed plugin (``plugin_commands``).
+
+    ``extra(subparsers)`` may add more subcommands (kept for old callers; a callable that is also
+    an installed plugin is added once). A plugin that fails to add its commands is skipped with
+    a one-line warning on stderr.
     """
     p = _Parser(prog="heligym", description="Helicopter flight dynamics: trim, linearization and gust response.")
+    p.add_argument("--version", action="version", version=f"heligym {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     aircraft_help = "bundled aircraft name (" + ", ".join(BUNDLED) + ") or path to a TOML file"
 
@@ -432,20 +403,29 @@ def build_parser(extra=None) -> argparse.ArgumentParser:
 
     a = sub.add_parser("aircraft", help="list the bundled aircraft")
     a.set_defaults(func=cmd_aircraft)
-    if extra is not None:
-        extra(sub)
+    adders = plugin_commands() if plugins else []
+    if extra is not None and not any(add is extra for _, add in adders):
+        adders.append((getattr(extra, "__qualname__", repr(extra)), extra))
+    for name, add in adders:
+        try:
+            add(sub)
+        except Exception as exc:  # a plugin's own bug must not break heligym
+            _warn(f"skipping plugin {name!r}: adding its commands failed: {type(exc).__name__}: {exc}")
     return p
 
 
-def main(argv: Sequence[str] | None = None, extra=None) -> int:
-    """Run the command line; returns the exit code (0 ok, 2 bad input or failed trim)."""
+def main(argv: Sequence[str] | None = None, extra: Callable | None = None) -> int:
+    """Run the command line; returns the exit code (0 ok, 2 bad input or failed trim).
+
+    The ``heligym`` console script and ``python -m heligym``. ``extra``: see ``build_parser``.
+    """
     parser = build_parser(extra)
     try:
         args = parser.parse_args(argv)
     except _UsageError as exc:
         print(f"heligym: error: {exc}", file=sys.stderr)
         return 2
-    except SystemExit as exc:  # --help
+    except SystemExit as exc:  # --help, --version
         return int(exc.code or 0) if not isinstance(exc.code, str) else 2
     try:
         return args.func(args)

@@ -6,7 +6,7 @@ Usage::
     python scripts/gust_response.py bo105 --amplitude-mps 3 --length-m 40 --plot docs/img/gust_bo105_80kt.png
     python scripts/gust_response.py bo105 --monte-carlo 16 --intensity moderate --seconds 10
 
-See ``heligym gust --help`` and ``heligym.gust``.
+See ``heligym gust --help``, ``heligym.analysis.gust`` and ``heligym.analysis.monte_carlo``.
 """
 
 from __future__ import annotations

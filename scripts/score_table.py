@@ -17,6 +17,7 @@ import numpy as np
 
 import heligym
 from agents.evaluate import evaluate
+from heligym.wind import random_gust_recipe
 
 ROOT = Path(__file__).resolve().parents[1]
 AGENTS = ("pid", "lqr", "ppo-hover", "ppo-gust", "trim", "random")
@@ -25,9 +26,8 @@ HOVER_ONLY = ("ppo-hover", "ppo-gust")
 
 
 def gust_wind(intensity: str, seconds: float) -> dict:
-    return {"turbulence": {"model": "dryden", "intensity": intensity},
-            "random_gusts": {"count": (1, 3), "amplitude_mps": (1.0, 4.0), "length_m": (15.0, 60.0),
-                             "start_s": (2.0, max(2.0, seconds - 5.0))}}
+    """GustRejection's wind (``heligym.wind.random_gust_recipe``), the gusts within the episode."""
+    return random_gust_recipe(intensity, model="dryden", start_s=(2.0, max(2.0, seconds - 5.0)))
 
 
 NOISE = {"position_m": 0.5, "velocity_mps": 0.3, "attitude_deg": 1.0, "rates_dps": 1.0}
@@ -71,7 +71,7 @@ def main() -> None:
             if (agent in HOVER_ONLY or agent in extra) and "ForwardFlight" in name:
                 continue
             try:
-                    r = evaluate(extra.get(agent, agent), env_id, episodes=args.episodes, seed=0,
+                r = evaluate(extra.get(agent, agent), env_id, episodes=args.episodes, seed=0,
                              max_episode_seconds=args.seconds, **kw)
             except ValueError as exc:  # a pretrained policy that is not installed
                 print(f"skip {agent}: {exc}", file=sys.stderr)

@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 
 import heligym
-from heligym.cli import plot_trim_sweep
-from heligym.reference_data import BO105_HOVER_EIGENVALUES
-from heligym.trim import trim_sweep
+from heligym.analysis.plots import plot_trim_sweep
+from heligym.analysis.reference_data import BO105_HOVER_EIGENVALUES
+from heligym.analysis.trim import trim_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 

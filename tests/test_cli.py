@@ -1,14 +1,35 @@
-"""Command line (``heligym.cli.main``), run in-process; one subprocess run for ``python -m heligym``."""
+"""Command line (``heligym.cli.main``), run in-process; subprocess runs for ``python -m heligym``
+and the ``heligym`` console script (the same program, with the installed plugins' commands)."""
 
 from __future__ import annotations
 
 import csv
 import json
 import math
+import shutil
 import subprocess
 import sys
+from importlib import metadata
+from pathlib import Path
 
+import pytest
+
+import heligym
+from heligym import cli
 from heligym.cli import main
+
+
+def _console_script() -> str:
+    """The ``heligym`` console script of this interpreter's environment."""
+    here = Path(sys.executable).parent / "heligym"
+    path = str(here) if here.exists() else shutil.which("heligym")
+    if path is None:
+        pytest.skip("the heligym console script is not installed (pip install -e .)")
+    return path
+
+
+def _run(cmd: list[str]) -> subprocess.CompletedProcess:
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
 
 
 def test_trim_table_json_csv(tmp_path, capsys):
@@ -71,3 +92,77 @@ def test_python_m_heligym_aircraft():
                        timeout=60)
     assert p.returncode == 0, p.stderr
     assert "bo105" in p.stdout and "uh60a" in p.stdout
+
+
+def test_version_and_help_of_module_and_console_script():
+    """``python -m heligym`` and the ``heligym`` console script are one program: the same
+    ``heligym <version>`` line, and both list the agents plugin's ``fly`` in ``--help``."""
+    expected = f"heligym {heligym.__version__}"
+    outputs = []
+    for prog in ([sys.executable, "-m", "heligym"], [_console_script()]):
+        v = _run([*prog, "--version"])
+        assert v.returncode == 0, v.stderr
+        assert v.stdout.strip() == expected
+        h = _run([*prog, "--help"])
+        assert h.returncode == 0, h.stderr
+        assert "fly" in h.stdout and "eval" in h.stdout and "train" in h.stdout and "gust" in h.stdout
+        assert "warning" not in h.stderr
+        outputs.append((v.stdout, h.stdout))
+    assert outputs[0] == outputs[1]
+
+
+def test_main_version(capsys):
+    """``main(["--version"])`` prints ``heligym <version>`` (from the package metadata) and returns 0."""
+    assert main(["--version"]) == 0
+    out = capsys.readouterr().out
+    assert out.strip() == f"heligym {heligym.__version__}"
+    assert heligym.__version__ == metadata.version("heligym")
+
+
+def test_plugin_commands_are_found_by_entry_point(capsys):
+    """The agents' commands come from the ``heligym.commands`` entry points, also through the
+    old ``agents.cli.main`` and an ``extra=`` that names the same plugin (added once)."""
+    from agents.cli import add_agent_commands
+    from agents.cli import main as agents_main
+
+    assert ("agents", add_agent_commands) in cli.plugin_commands()
+    for run in (lambda a: main(a), lambda a: agents_main(a), lambda a: main(a, extra=add_agent_commands)):
+        assert run(["fly", "--help"]) == 0
+        out, err = capsys.readouterr()
+        assert "--gust-mps" in out and err == ""
+    assert agents_main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"heligym {heligym.__version__}"
+
+
+def test_broken_plugin_is_skipped_with_a_warning(monkeypatch, capsys):
+    """A plugin that fails to import, or whose ``add`` raises, is skipped with one warning line
+    on stderr naming it; heligym's own commands and the other plugins still work."""
+    real = metadata.entry_points
+
+    def fake_entry_points(**kw):
+        eps = list(real(**kw))
+        group = kw.get("group")
+        return eps + [metadata.EntryPoint("broken", "no_such_module_for_heligym:add", group),
+                      metadata.EntryPoint("raising", "tests.test_cli:_raising_plugin", group)]
+
+    monkeypatch.setattr(cli.metadata, "entry_points", fake_entry_points)
+    assert main(["aircraft"]) == 0
+    out, err = capsys.readouterr()
+    assert "bo105" in out
+    lines = err.strip().splitlines()
+    assert len(lines) == 2, err
+    assert "'broken'" in lines[0] and "no_such_module_for_heligym" in lines[0] and "warning" in lines[0]
+    assert "'raising'" in lines[1] and "plugin bug" in lines[1] and "Traceback" not in err
+    assert main(["fly", "--help"]) == 0  # the agents plugin is still there
+    assert "--gust-mps" in capsys.readouterr().out
+
+
+def _raising_plugin(sub) -> None:
+    raise RuntimeError("plugin bug\non two lines")
+
+
+def test_plot_trim_sweep_reexported():
+    """``heligym.cli.plot_trim_sweep`` is the function of ``heligym.analysis.plots``."""
+    from heligym.analysis.plots import plot_trim_sweep
+
+    assert cli.plot_trim_sweep is plot_trim_sweep

@@ -1,13 +1,15 @@
-"""Gust-response tool (``heligym.gust``, ``heligym gust``, ``scripts/gust_response.py``).
+"""Gust-response tool (``heligym.analysis.gust``, ``heligym.analysis.monte_carlo``, ``heligym gust``,
+``scripts/gust_response.py``).
 
 Physics checks: the small-gust nonlinear response matches the linearized model, the signs of
 the response to an up gust, the penetration delay, a zero gust leaves the trim untouched, and
-the Monte-Carlo statistics are finite, ordered and reproducible.
+the Monte-Carlo statistics are finite, ordered and reproducible, computed without the envs.
 """
 
 from __future__ import annotations
 
 import csv
+import importlib
 import importlib.util
 import io
 import json
@@ -17,10 +19,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from heligym import conventions as cv
-from heligym import params as ip
+from heligym.analysis.gust import gust_response
+from heligym.analysis.monte_carlo import monte_carlo
 from heligym.cli import main
-from heligym.gust import gust_response, monte_carlo
+from heligym.physics import conventions as cv
+from heligym.physics import parameters as ip
 
 ROOT = Path(__file__).resolve().parents[1]
 GUST_40M = {"shape": "1-cosine", "direction": "up", "length_m": 40.0, "start_s": 0.5}
@@ -142,10 +145,10 @@ def test_monte_carlo_finite_and_reproducible():
 
 
 def test_monte_carlo_counts_terminated_envs():
-    """A sub-env that terminates stops contributing at its terminating step (a tight attitude
+    """A run that terminates stops contributing at its terminating step (a tight attitude
     limit forces terminations)."""
     r = monte_carlo("bo105", speed_kt=80.0, intensity="severe", seeds=4, duration_s=2.0, progress=False,
-                    env_kwargs={"max_attitude_deg": 2.0})
+                    max_attitude_deg=2.0)
     pe = r["per_env"]
     done = [t is not None for t in pe["terminated_at_s"]]
     assert r["n_terminated"] == sum(done) >= 1
@@ -154,6 +157,48 @@ def test_monte_carlo_counts_terminated_envs():
             assert n == 100 and reason == ""
         else:
             assert n == round(t_end / r["dt_s"]) < 100 and reason == "attitude_limit"
+
+
+def test_monte_carlo_runs_without_the_envs(monkeypatch):
+    """monte_carlo flies on the physics and wind layers: with gymnasium's make/make_vec broken it
+    still runs; the hover default height is 20 m; control_hz sets the step; the old import path
+    ``heligym.gust`` gives the same functions."""
+    import gymnasium
+
+    import heligym.analysis.monte_carlo as mc_mod
+
+    old_path = importlib.import_module("heligym.gust")  # the 0.1 module path (heligym._compat)
+    def refuse(*args, **kwargs):
+        raise AssertionError("monte_carlo must not build a gymnasium env")
+
+    monkeypatch.setattr(gymnasium, "make", refuse)
+    monkeypatch.setattr(gymnasium, "make_vec", refuse)
+    r = monte_carlo("bo105", speed_kt=0.0, seeds=2, duration_s=1.0, control_hz=25, physics_hz=100, progress=False)
+    assert r["height_m"] == 20.0 and r["dt_s"] == 0.04 and r["per_env"]["steps_recorded"] == [25, 25]
+    assert r["per_env"]["seed"] == [0, 1] and r["n_terminated"] == 0
+    assert all(math.isfinite(v) and v > 0 for v in r["per_env"]["rms"]["w"])
+    assert old_path.monte_carlo is mc_mod.monte_carlo is monte_carlo
+    assert old_path.monte_carlo_rows is mc_mod.monte_carlo_rows and old_path.MC_COLUMNS is mc_mod.MC_COLUMNS
+
+
+@pytest.mark.parametrize("kwargs, needle", [
+    ({"max_attitude_deg": 0.0}, "max_attitude_deg=0.0"),
+    ({"max_attitude_deg": math.nan}, "max_attitude_deg=nan"),
+    ({"control_hz": 0}, "control_hz=0"),
+    ({"control_hz": 2.5}, "control_hz=2.5"),
+    ({"physics_hz": 75}, "physics_hz=75"),
+    ({"seeds": 0}, "seeds=0"),
+    ({"seed": -1}, "seed=-1"),
+    ({"duration_s": -1.0}, "duration_s=-1.0"),
+    ({"height_m": 0.0}, "height_m=0.0"),
+    ({"speed_kt": -5.0}, "speed_kt=-5.0"),
+    ({"intensity": "extreme"}, "extreme"),
+    ({"model": "karman"}, "karman"),
+])
+def test_monte_carlo_bad_arguments(kwargs, needle):
+    """Bad arguments raise ValueError naming the argument and its value (before any flight)."""
+    with pytest.raises(ValueError, match=needle):
+        monte_carlo("bo105", **{"seeds": 2, "duration_s": 0.1, "progress": False, **kwargs})
 
 
 def test_cli_monte_carlo_and_errors(tmp_path, capsys):

@@ -1,17 +1,19 @@
-"""Gust-response experiments: a discrete gust flown open loop, and Monte-Carlo turbulence runs.
+"""Gust-response experiment: a discrete gust flown open loop, nonlinear and linearized.
 
-* ``gust_response``: trim, then fly with the controls held at the trim through one discrete gust
-  (``heligym.wind`` shapes: 1-cosine, full-cosine, step, ramp) in otherwise calm air, with the
-  compiled kernel (``heligym.dynamics.step``) at a fixed step; records time, full state, rotor
-  outputs and the wind at every part, and the prediction of the linearized model
-  (``heligym.linearize``) for the same gust. The result writes a CSV, a PNG and a summary.
-* ``monte_carlo``: N sub-envs of the vector ``heligym/GustRejection-v0`` in continuous
-  turbulence (Dryden or von Karman), open loop at the trim action, with the RMS and peak of the
-  deviations from the trim per sub-env and their mean and 5/50/95 percentiles across seeds.
+``gust_response``: trim, then fly with the controls held at the trim through one discrete gust
+(``heligym.wind`` shapes: 1-cosine, full-cosine, step, ramp) in otherwise calm air, with the
+compiled kernel (``heligym.physics.integrator.step``) at a fixed step; records time, full state,
+rotor outputs and the wind at every part, and the prediction of the linearized model
+(``heligym.analysis.linearize``) for the same gust. The result (``GustResponse``) writes a CSV,
+a summary and a PNG (``heligym.analysis.plots``).
+
+The Monte-Carlo turbulence runs live in ``heligym.analysis.monte_carlo``; ``monte_carlo``,
+``monte_carlo_rows`` and their constants are re-exported here (``from heligym.gust import
+monte_carlo`` keeps working).
 
 Units: SI and radians everywhere; degrees only at the plot edge (and ``_deg`` names).
-Sign conventions as ``heligym.conventions``: body z down, so an aircraft accelerating upward has
-``w_dot < 0``; an ``up`` gust is an earth-frame air velocity ``wind_d < 0``.
+Sign conventions as ``heligym.physics.conventions``: body z down, so an aircraft accelerating
+upward has ``w_dot < 0``; an ``up`` gust is an earth-frame air velocity ``wind_d < 0``.
 
 Command line: ``heligym gust`` (``heligym.cli``) and ``scripts/gust_response.py``.
 """
@@ -20,7 +22,6 @@ from __future__ import annotations
 
 import csv
 import math
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,10 +32,19 @@ import numpy as np
 from ..physics import conventions as cv
 from ..physics import parameters as ip
 from ..physics.aircraft import Aircraft, load_aircraft
-from ..physics.dynamics import derivative, step
-from .linearize import LIN_STATE_INDEX, LIN_STATE_NAMES, LinearModel, linearize
-from .trim import TrimResult, trim
+from ..physics.dynamics import derivative
+from ..physics.integrator import step
 from ..wind import DIRECTIONS, V_FLOOR_MPS, Gust, WindConfig, make_field, parse_gust
+from .linearize import LIN_STATE_INDEX, LIN_STATE_NAMES, LinearModel, linearize
+from .monte_carlo import (  # noqa: F401  (re-exported: the old home of the Monte-Carlo runs)
+    MC_COLUMNS,
+    MC_QUANTITIES,
+    MC_UNITS,
+    PERCENTILES,
+    monte_carlo,
+    monte_carlo_rows,
+)
+from .trim import TrimResult, trim
 
 DEFAULT_GUST: Mapping[str, Any] = {"shape": "1-cosine", "amplitude_mps": 1.0, "direction": "up",
                                    "length_m": 40.0, "start_s": 0.5}
@@ -169,92 +179,10 @@ class GustResponse:
         return rows
 
     def plot(self, path: "str | Path") -> Path:
-        """Write a PNG (matplotlib Agg): the wind at the hub (and c.g., tail rotor, empennage);
-        u v w; q p r; theta phi; thrust; flapping; height; the (constant) controls. States as
-        changes from the trim, the linear prediction dashed in the same colour."""
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-        from matplotlib.lines import Line2D
+        """Write a PNG of the response (``heligym.analysis.plots.plot_gust_response``)."""
+        from .plots import plot_gust_response
 
-        t = self.t
-        x0 = self.trim.state
-        deg = math.degrees(1.0)
-        fig = Figure(figsize=(12.0, 11.5), layout="constrained")
-        FigureCanvasAgg(fig)
-        axes = fig.subplots(4, 2, sharex=True)
-        lin_style = dict(ls="--", lw=1.3)
-        index = {"u": cv.U, "v": cv.V, "w": cv.W, "p": cv.P, "q": cv.Q, "r": cv.R, "phi": cv.PHI,
-                 "theta": cv.THETA}
-        colours = {"u": "C0", "w": "C1", "v": "C2", "q": "C0", "p": "C2", "r": "C3", "theta": "C0", "phi": "C2"}
-
-        def gust_span(ax):
-            for g in self.gusts:
-                dur = g.duration_s if g.duration_s is not None else (
-                    g.length_m / self.v_ref_mps if g.length_m is not None else 0.0)
-                if g.shape == "step" or dur <= 0:
-                    ax.axvline(g.start_s, color="0.6", lw=0.8, ls=":")
-                else:
-                    ax.axvspan(g.start_s, g.start_s + dur, color="0.85", alpha=0.5, lw=0)
-
-        def states(ax, names, scale, ylabel, unit):
-            handles = []
-            for name in names:
-                idx, c = index[name], colours[name]
-                sym = {"phi": r"\phi", "theta": r"\theta"}.get(name, name)
-                trim_val = x0[idx] * scale
-                trim_val = 0.0 if abs(trim_val) < 5e-3 else trim_val
-                h, = ax.plot(t, (self.x[:, idx] - x0[idx]) * scale, color=c, lw=1.8,
-                             label=rf"$\Delta {sym}$ (trim {trim_val:.2f} {unit})")
-                ax.plot(t, self.lin_dx[:, LIN_STATE_NAMES.index(name)] * scale, color=c, **lin_style)
-                handles.append(h)
-            handles.append(Line2D([], [], color="0.3", **lin_style, label="linear model"))
-            ax.legend(handles=handles, fontsize=7.5, loc="best")
-            ax.set_ylabel(ylabel)
-
-        ax = axes[0, 0]
-        parts = (("hub", cv.WIND_HUB, "-", 1.8), ("c.g.", cv.WIND_N, ":", 1.4), ("tail rotor", cv.WIND_TAIL, "--", 1.2),
-                 ("empennage", cv.WIND_EMP, "-.", 1.2))
-        comps = [j for j in range(3) if np.any(self.wind[:, [b + j for _, b, _, _ in parts]] != 0.0)] or [0, 1, 2]
-        for j in comps:
-            for pname, base, ls, lw in (parts if self.penetration else parts[:1]):
-                ax.plot(t, self.wind[:, base + j], color=f"C{j}", ls=ls, lw=lw,
-                        label=f"{('north', 'east', 'down')[j]}, {pname}")
-        ax.set_ylabel("wind, earth axes [m/s]\n(NED: up is negative down)")
-        ax.legend(fontsize=7.5, loc="best")
-        states(axes[0, 1], ("u", "w", "v"), 1.0, "body velocity change [m/s]", "m/s")
-        states(axes[1, 0], ("q", "p", "r"), deg, "body rate change [deg/s]", "deg/s")
-        states(axes[1, 1], ("theta", "phi"), deg, "attitude change [deg]", "deg")
-        ax = axes[2, 0]
-        ax.plot(t, self.aux[:, cv.A_THRUST] / 1e3, color="C0", lw=1.8, label="main rotor thrust")
-        ax.axhline(self.trim.outputs["thrust"] / 1e3, color="0.4", lw=0.9, ls=":", label="trim")
-        ax.set_ylabel("thrust [kN]")
-        ax.legend(fontsize=7.5, loc="best")
-        ax = axes[2, 1]
-        ax.plot(t, self.aux[:, cv.A_BETA1C] * deg, color="C0", lw=1.8, label=r"$\beta_{1c}$ (+ disc forward)")
-        ax.plot(t, self.aux[:, cv.A_BETA1S] * deg, color="C2", lw=1.8, label=r"$\beta_{1s}$ (+ disc to port)")
-        ax.set_ylabel("flapping, hub axes [deg]")
-        ax.legend(fontsize=7.5, loc="best")
-        ax = axes[3, 0]
-        ax.plot(t, -(self.x[:, cv.ZD] - x0[cv.ZD]), color="C1", lw=1.8, label="height change (nonlinear)")
-        ax.set_ylabel("height change [m]")
-        ax.legend(fontsize=7.5, loc="best")
-        ax = axes[3, 1]
-        for j, lab in enumerate((r"$\theta_0$", r"$\theta_{1s}$", r"$\theta_{1c}$", r"$\theta_{0T}$")):
-            ax.plot(t, np.full(t.size, self.controls[j] * deg), color=f"C{j}", lw=1.8,
-                    label=f"{lab} = {self.controls[j] * deg:.2f} deg")
-        ax.set_ylabel("controls, held at trim [deg]")
-        ax.legend(fontsize=7.5, loc="center right", ncols=2)
-        for ax in axes.ravel():
-            gust_span(ax)
-            ax.grid(True, alpha=0.3)
-            ax.margins(x=0)
-        for ax in axes[3]:
-            ax.set_xlabel("time [s]")
-        fig.suptitle(self.description + "\nsolid: nonlinear model; dashed: linearized model (uniform gust, no "
-                     "penetration delay); shaded: gust front passing the c.g.", fontsize=10.5)
-        path = Path(path)
-        fig.savefig(path, dpi=110)
-        return path
+        return plot_gust_response(self, path)
 
 
 def _gust_list(gust: "Mapping | Gust | Sequence | None") -> tuple[Gust, ...]:
@@ -294,7 +222,7 @@ def gust_response(
 
     Trims in level flight at ``speed_kt`` and ``altitude_m`` (ISA; ``height_agl_m``: height
     above ground, None for no ground effect), then integrates the nonlinear model with
-    ``heligym.dynamics.step`` (classical RK4, fixed step ``dt``) for ``duration_s``, the wind
+    ``heligym.physics.integrator.step`` (classical RK4, fixed step ``dt``) for ``duration_s``, the wind
     from a ``heligym.wind.WindField`` holding the gust (calm air otherwise), sampled at the
     start of each step and held over it. ``gust``: a gust dict of ``heligym.wind.parse_gust``
     ({shape, amplitude_mps, direction, start_s, length_m | duration_s}), a ``Gust``, a list of
@@ -364,173 +292,3 @@ def gust_response(
         gusts=gusts, penetration=penetration, dt=float(dt), t=t, x=xs, aux=auxs, wind=winds, controls=u,
         lin_dx=lin, trim=tr, linear=lm, status=int(status),
     )
-
-
-# ----------------------------------------------------------------------------- Monte Carlo
-MC_QUANTITIES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x", "y", "z", "position")
-MC_UNITS = {"u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s", "phi": "rad",
-            "theta": "rad", "psi": "rad", "x": "m", "y": "m", "z": "m", "position": "m"}
-PERCENTILES = (5, 50, 95)
-
-
-class _Progress:
-    """A plain text progress bar on a stream (stderr), redrawn in place with ``\\r``."""
-
-    def __init__(self, total: int, label: str, stream=None, width: int = 30, enabled: bool = True) -> None:
-        self.total, self.label, self.width = max(int(total), 1), label, width
-        self.stream = sys.stderr if stream is None else stream
-        self.enabled = enabled
-        self._last = -1
-
-    def update(self, done: int) -> None:
-        if not self.enabled:
-            return
-        frac = min(max(done / self.total, 0.0), 1.0)
-        pct = int(frac * 100)
-        if pct // 5 == self._last // 5 and done < self.total:
-            return  # redraw every 5 % (a captured stderr stays short)
-        self._last = pct
-        n = int(round(frac * self.width))
-        self.stream.write(f"\r{self.label} [{'#' * n}{'.' * (self.width - n)}] {pct:3d}% ({done}/{self.total})")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def _stats(values: np.ndarray) -> dict[str, float]:
-    p = np.percentile(values, PERCENTILES)
-    return {"mean": float(np.mean(values)), **{f"p{q}": float(v) for q, v in zip(PERCENTILES, p)}}
-
-
-def monte_carlo(
-    aircraft: "Aircraft | str" = "bo105",
-    speed_kt: float = 80.0,
-    intensity: str = "moderate",
-    model: str = "dryden",
-    seeds: int = 16,
-    duration_s: float = 10.0,
-    seed: int = 0,
-    height_m: float | None = None,
-    progress: bool = True,
-    stream=None,
-    env_kwargs: Mapping[str, Any] | None = None,
-) -> dict[str, Any]:
-    """Open-loop flights in continuous turbulence: RMS and peak deviations from the trim.
-
-    Runs ``seeds`` sub-envs of ``gymnasium.make_vec("heligym/GustRejection-v0",
-    vectorization_mode="vector_entry_point")`` (sub-env i seeded ``seed + i``) with
-    ``wind={"turbulence": {"model": model, "intensity": intensity}}`` (no discrete gusts),
-    ``speed_kt`` and ``height_m`` (the env's default: 100 m in forward flight, 20 m in hover),
-    for ``duration_s``, every step at the reset's trim action (the sticks held at the trim).
-    Per sub-env and quantity (u v w p q r phi theta psi in body axes / Euler angles; x y z the
-    NED position minus the trimmed straight-line path; ``position`` the norm of that): RMS and
-    peak |deviation| over the steps flown. A sub-env that terminates (attitude limit, leaving
-    the task box, ground) is recorded up to and including its terminating step and not after
-    (the env would autoreset it); ``n_terminated`` counts them. Returns a JSON-ready dict with
-    ``per_env`` values and ``stats``: mean and 5/50/95 percentiles across the sub-envs.
-    A text progress bar goes to ``stream`` (default stderr) when ``progress``. ``env_kwargs``:
-    further keywords of the env (e.g. ``max_attitude_deg``, ``control_hz``, ``reset_noise``).
-    """
-    import gymnasium as gym
-
-    import heligym  # noqa: F401  (registers the environments)
-
-    ac = load_aircraft(aircraft)
-    if isinstance(seeds, bool) or not isinstance(seeds, (int, np.integer)) or seeds < 1:
-        raise ValueError(f"seeds={seeds!r} must be a positive integer (the number of sub-envs)")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed={seed!r} must be a non-negative integer")
-    kwargs: dict[str, Any] = dict(env_kwargs or {})
-    for k in ("num_envs", "vectorization_mode", "aircraft", "speed_kt", "max_episode_seconds", "wind", "height_m"):
-        if k in kwargs:
-            raise ValueError(f"env_kwargs[{k!r}] is set by monte_carlo itself; pass it as its own argument")
-    if height_m is not None:
-        kwargs["height_m"] = height_m
-    env = gym.make_vec("heligym/GustRejection-v0", num_envs=int(seeds), vectorization_mode="vector_entry_point",
-                       aircraft=ac, speed_kt=speed_kt, max_episode_seconds=duration_s,
-                       wind={"turbulence": {"model": model, "intensity": intensity}}, **kwargs)
-    try:
-        base = env.unwrapped if hasattr(env, "unwrapped") else env
-        cfg = base.config
-        n_steps = cfg.max_steps
-        dt = 1.0 / cfg.control_hz
-        _, info = env.reset(seed=int(seed))
-        action = np.asarray(info["trim_action"], dtype=np.float32)
-        s0 = {k: np.asarray(v, dtype=float).copy() for k, v in info["state"].items()}
-        pos0 = np.stack([s0["x"], s0["y"], s0["z"]], axis=1)
-        vel0 = np.zeros((seeds, 3))
-        for i in range(seeds):
-            c = cv.dcm(s0["phi"][i], s0["theta"][i], s0["psi"][i])
-            vel0[i] = c.T @ np.array([s0["u"][i], s0["v"][i], s0["w"][i]])
-        active = np.ones(seeds, bool)
-        sumsq = {q: np.zeros(seeds) for q in MC_QUANTITIES}
-        peak = {q: np.zeros(seeds) for q in MC_QUANTITIES}
-        count = np.zeros(seeds, np.int64)
-        terminated_at = np.full(seeds, math.nan)
-        reasons = [""] * seeds
-        bar = _Progress(n_steps, f"monte carlo {seeds} x {duration_s:g} s", stream, enabled=progress)
-        for k in range(1, n_steps + 1):
-            _, _, term, trunc, info = env.step(action)
-            st = info["state"]
-            t = k * dt
-            pos = np.stack([st["x"], st["y"], st["z"]], axis=1) - (pos0 + vel0 * t)
-            dev = {q: np.asarray(st[q], dtype=float) - s0[q] for q in ("u", "v", "w", "p", "q", "r", "phi",
-                                                                        "theta")}
-            dpsi = np.asarray(st["psi"], dtype=float) - s0["psi"]
-            dev["psi"] = np.arctan2(np.sin(dpsi), np.cos(dpsi))
-            dev["x"], dev["y"], dev["z"] = pos[:, 0], pos[:, 1], pos[:, 2]
-            dev["position"] = np.linalg.norm(pos, axis=1)
-            for q in MC_QUANTITIES:
-                d = np.where(active, dev[q], 0.0)
-                sumsq[q] += d * d
-                peak[q] = np.maximum(peak[q], np.abs(d))
-            count += active
-            newly = active & np.asarray(term, bool)
-            for i in np.flatnonzero(newly):
-                terminated_at[i] = t
-                reasons[i] = str(info["termination_reason"][i])
-            active &= ~(np.asarray(term, bool) | np.asarray(trunc, bool))
-            bar.update(k)
-            if not active.any():
-                break
-        bar.close()
-    finally:
-        env.close()
-    rms = {q: np.sqrt(sumsq[q] / np.maximum(count, 1)) for q in MC_QUANTITIES}
-    return {
-        "aircraft": ac.name, "speed_kt": float(speed_kt), "height_m": float(cfg.height_m),
-        "intensity": intensity, "model": model, "n_envs": int(seeds), "seed": int(seed),
-        "duration_s": float(n_steps * dt), "dt_s": dt, "quantities": list(MC_QUANTITIES), "units": dict(MC_UNITS),
-        "percentiles": list(PERCENTILES),
-        "n_terminated": int(np.isfinite(terminated_at).sum()),
-        "per_env": {
-            "seed": [int(seed) + i for i in range(seeds)],
-            "steps_recorded": count.tolist(),
-            "terminated_at_s": [None if not math.isfinite(v) else float(v) for v in terminated_at],
-            "termination_reason": reasons,
-            "rms": {q: rms[q].tolist() for q in MC_QUANTITIES},
-            "peak": {q: peak[q].tolist() for q in MC_QUANTITIES},
-        },
-        "stats": {q: {"rms": _stats(rms[q]), "peak": _stats(peak[q])} for q in MC_QUANTITIES},
-    }
-
-
-MC_COLUMNS = ("quantity", "unit", "rms_mean", "rms_p5", "rms_p50", "rms_p95", "peak_mean", "peak_p5",
-              "peak_p50", "peak_p95")
-
-
-def monte_carlo_rows(result: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """Flat rows (one per quantity) of a ``monte_carlo`` result for tables."""
-    rows = []
-    for q in result["quantities"]:
-        s = result["stats"][q]
-        row = {"quantity": q, "unit": result["units"][q]}
-        for kind in ("rms", "peak"):
-            row[f"{kind}_mean"] = s[kind]["mean"]
-            for p in result["percentiles"]:
-                row[f"{kind}_p{p}"] = s[kind][f"p{p}"]
-        rows.append(row)
-    return rows
