@@ -192,10 +192,10 @@ def pack(table, value_of: Callable[[Param], Any], out: np.ndarray) -> np.ndarray
     for p in table:
         if p.name is None:
             continue
-        v = np.atleast_1d(np.asarray(value_of(p), dtype=float))
-        if v.size != p.slots:
-            raise ValueError(f"parameter {p.name}: {v.size} values for {p.slots} slots")
-        out[k:k + p.slots] = v
+        if p.slots == 1:
+            out[k] = value_of(p)
+        else:
+            out[k:k + p.slots] = value_of(p)  # numpy checks the length
         k += p.slots
     return out
 

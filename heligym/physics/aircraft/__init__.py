@@ -224,15 +224,22 @@ def load_aircraft(name_or_path: "str | Path | Aircraft") -> Aircraft:
 
 
 def pack_aircraft(aircraft: Aircraft) -> np.ndarray:
-    """The aircraft block (``parameters.N_AIRCRAFT``,) of the kernel parameter vector."""
+    """The aircraft block (``parameters.N_AIRCRAFT``,) of the kernel parameter vector (a copy;
+    packed once per ``Aircraft``, which is immutable)."""
+    packed = aircraft.__dict__.get("_packed")
+    if packed is not None:
+        return packed.copy()
+    data = aircraft.data
 
     def value(p: ip.Param):
         if p.derive is not None:
             return p.derive(aircraft)
-        section, key = p.key.split(".")
-        return aircraft.data[section][key]
+        section, _, key = p.key.partition(".")
+        return data[section][key]
 
-    return ip.pack(ip.AIRCRAFT, value, np.zeros(ip.N_AIRCRAFT))
+    packed = ip.pack(ip.AIRCRAFT, value, np.zeros(ip.N_AIRCRAFT))
+    object.__setattr__(aircraft, "_packed", packed)  # a cache, not a field: the record is frozen
+    return packed.copy()
 
 
 def pack_options(options: ip.SimOptions) -> np.ndarray:
