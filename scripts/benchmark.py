@@ -13,9 +13,9 @@ import time
 import numpy as np
 
 import heligym
-from heligym import conventions as cv
-from heligym.dynamics import simulate, step, step_batch
-from heligym.trim import trim_sweep
+from heligym.analysis.trim import trim_sweep
+from heligym.physics import conventions as cv
+from heligym.physics.dynamics import simulate, step, step_batch
 
 
 def _best(fn, repeat: int = 5) -> float:

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 import heligym
-from heligym.render import Frame, Renderer
+from heligym.envs.render import Frame, Renderer
 
 ROOT = Path(__file__).resolve().parents[1]
 

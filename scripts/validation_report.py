@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 import heligym
-from heligym.trim import trim_sweep
+from heligym.analysis.trim import trim_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"

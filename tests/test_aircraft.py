@@ -8,8 +8,8 @@ from importlib import resources
 import pytest
 
 import heligym
-from heligym import params as ip
-from heligym.aircraft import AircraftError, pack_params
+from heligym.physics import parameters as ip
+from heligym.physics.aircraft import AircraftError, pack_params
 
 
 def bundled_text(name: str) -> str:

@@ -3,7 +3,7 @@ coincide below 32 km): geopotential altitude m -> T (K), p (Pa), rho (kg/m^3), a
 
 import pytest
 
-from heligym.atmosphere import check_altitude, density, isa
+from heligym.physics.atmosphere import check_altitude, density, isa
 
 TABLE = [
     (0.0, 288.15, 101325.0, 1.2250, 340.294),

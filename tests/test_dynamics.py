@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import heligym
-from heligym import conventions as cv
-from heligym.dynamics import derivative, simulate, step, step_batch
+from heligym.physics import conventions as cv
+from heligym.physics.dynamics import derivative, simulate, step, step_batch
 
 
 def fly(trim_result, seconds, dt=0.01, du=None):

@@ -95,3 +95,19 @@ def test_the_checker_sees_an_upward_import(tmp_path):
         assert RANK[_layer(found[0])] > RANK[_layer(_module_name(fake))]
     finally:
         fake.unlink()
+
+
+def test_old_module_paths_still_import_the_moved_modules():
+    """Every 0.1 module path gives the moved module itself (heligym._compat.MOVED)."""
+    import importlib
+
+    import heligym
+    from heligym._compat import MOVED
+
+    for old, new in MOVED.items():
+        assert importlib.import_module(old) is importlib.import_module(new), old
+    assert callable(heligym.trim) and callable(heligym.linearize)  # functions, not the modules
+    from heligym.dynamics import step, step_batch  # the README's path
+
+    from heligym.physics.integrator import step as step_new
+    assert step is step_new and step_batch is not None

@@ -17,8 +17,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import heligym
-from heligym import conventions as cv
-from heligym.dynamics import derivative
+from heligym.physics import conventions as cv
+from heligym.physics.dynamics import derivative
 
 ROOT = Path(__file__).resolve().parents[1]
 # the default run keeps the property tests short; HELIGYM_HYPOTHESIS_EXAMPLES=1000 runs the long

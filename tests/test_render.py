@@ -14,7 +14,7 @@ import pytest
 
 pytest.importorskip("pygame")
 
-from heligym.render import Frame, Renderer, rotor_disc_normal  # noqa: E402
+from heligym.envs.render import Frame, Renderer, rotor_disc_normal  # noqa: E402
 
 W, H = 640, 480
 

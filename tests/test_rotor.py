@@ -12,11 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from heligym import params as ip
-from heligym._rotor_bet import flap_system, hub_coefficients, thrust_coefficient
-from heligym.aircraft import pack_params
-from heligym.atmosphere import RHO0
-from heligym.rotor import (
+from heligym.physics import parameters as ip
+from heligym.physics._rotor_bet import flap_system, hub_coefficients, thrust_coefficient
+from heligym.physics.aircraft import pack_params
+from heligym.physics.atmosphere import RHO0
+from heligym.physics.rotor import (
     _solve3,
     axial_inflow_ratio,
     main_rotor_loads,

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import heligym
-from heligym import conventions as cv
-from heligym.dynamics import derivative
+from heligym.physics import conventions as cv
+from heligym.physics.dynamics import derivative
 
 
 def accelerations(t):

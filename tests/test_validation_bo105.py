@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import heligym
-from heligym.trim import trim_sweep
+from heligym.analysis.trim import trim_sweep
 
 from .conftest import load_reference
 

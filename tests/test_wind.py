@@ -18,8 +18,8 @@ import pytest
 from scipy import integrate, signal
 
 import heligym
-from heligym import params as ip
-from heligym.aircraft import pack_params
+from heligym.physics import parameters as ip
+from heligym.physics.aircraft import pack_params
 from heligym.wind import (
     V_FLOOR_MPS,
     Turbulence,
