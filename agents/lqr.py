@@ -18,6 +18,7 @@ import numpy as np
 from scipy.linalg import expm, solve_discrete_are
 
 import heligym
+from heligym.analysis.trim import trim_at_height
 from heligym.physics import conventions as cv
 from heligym.physics.units import KT_TO_MPS
 
@@ -68,7 +69,7 @@ class LQRAgent:
         return keep
 
     def _design(self, speed_kt: float) -> GainPoint:
-        t = heligym.trim(self.aircraft, speed_kt=speed_kt, altitude_m=self.height_m, height_agl_m=self.height_m)
+        t = trim_at_height(self.aircraft, speed_kt, self.height_m)  # the env's ground is at altitude 0
         a12, b12 = heligym.linearize_full(t)
         keep = self._tracked()
         a = a12[np.ix_(keep, keep)]

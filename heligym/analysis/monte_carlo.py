@@ -19,11 +19,12 @@ import numpy as np
 
 from ..physics import conventions as cv
 from ..physics.aircraft import Aircraft, load_aircraft
+from ..physics.checks import check_number
 from ..physics.integrator import step_batch
 from ..physics.units import KT_TO_MPS
 from ..wind import make_field, parse_wind
 from .progress import Progress
-from .trim import trim
+from .trim import trim_at_height
 
 MC_QUANTITIES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x", "y", "z", "position")
 MC_UNITS = {"u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s", "phi": "rad",
@@ -37,7 +38,6 @@ MIN_HEIGHT_M = 1.0       # c.g. height above ground below which a row ends ("gro
 # the body-state quantities whose deviation is state minus trim state (psi is wrapped)
 _STATE_INDEX = {"u": cv.U, "v": cv.V, "w": cv.W, "p": cv.P, "q": cv.Q, "r": cv.R, "phi": cv.PHI,
                 "theta": cv.THETA}
-_STATUS_REASONS = {cv.STATUS_NONFINITE: "nonfinite", cv.STATUS_DIVERGED: "diverged"}
 
 
 def _stats(values: np.ndarray) -> dict[str, float]:
@@ -47,13 +47,7 @@ def _stats(values: np.ndarray) -> dict[str, float]:
 
 def _number(name: str, value: Any, positive: bool = False, nonneg: bool = False) -> float:
     """``value`` as a float; ValueError naming the argument unless finite (and > 0 / >= 0)."""
-    cond = "positive" if positive else "non-negative" if nonneg else "finite"
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name}={value!r} must be a finite {cond} number")
-    v = float(value)
-    if not math.isfinite(v) or (positive and v <= 0) or (nonneg and v < 0):
-        raise ValueError(f"{name}={value!r} must be a finite {cond} number")
-    return v
+    return check_number(name, value, positive=positive, nonneg=nonneg, type_error=ValueError)
 
 
 def _integer(name: str, value: Any, minimum: int, what: str) -> int:
@@ -111,7 +105,7 @@ def monte_carlo(
 
     n_steps = max(1, int(round(secs * chz)))
     dt = 1.0 / chz
-    t = trim(ac, speed_kt=speed, altitude_m=GROUND_ALTITUDE_M + height, height_agl_m=height)
+    t = trim_at_height(ac, speed, height, GROUND_ALTITUDE_M)
     x0 = t.state.copy()
     x0[cv.XN] = 0.0
     x0[cv.YE] = 0.0
@@ -157,7 +151,7 @@ def monte_carlo(
         tilted = (np.abs(x[:, cv.PHI]) > max_att) | (np.abs(x[:, cv.THETA]) > max_att)
         for i in np.flatnonzero(active & (failed | ground | tilted)):
             if failed[i]:
-                reasons[i] = _STATUS_REASONS.get(int(status[i]), "diverged")
+                reasons[i] = cv.STATUS_REASONS.get(int(status[i]), "diverged")
             else:
                 reasons[i] = "ground_contact" if ground[i] else "attitude_limit"
             terminated_at[i] = time_s

@@ -266,6 +266,13 @@ def trim(
     )
 
 
+def trim_at_height(aircraft: "Aircraft | str", speed_kt: float, height_m: float,
+                   ground_altitude_m: float = 0.0) -> TrimResult:
+    """The still-air level-flight trim with the c.g. ``height_m`` above a ground at
+    ``ground_altitude_m`` (m above sea level), ground effect included."""
+    return trim(aircraft, speed_kt=speed_kt, altitude_m=ground_altitude_m + height_m, height_agl_m=height_m)
+
+
 def trim_sweep(
     aircraft: "Aircraft | str", speeds_kt: Sequence[float], initial: "TrimResult | None" = None, **kwargs
 ) -> list[TrimResult]:

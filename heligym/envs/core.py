@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.trim import TrimResult, trim
+from ..analysis.trim import TrimResult, trim_at_height
 from ..physics import conventions as cv
 from ..physics.aircraft import Aircraft, pack_params
 from ..physics.dynamics import derivative
@@ -42,14 +42,9 @@ class TrimCache:
         key = (speed_kt, height_m)
         t = self._cache.get(key)
         if t is None:
-            t = trim_at_height(ac, speed_kt, height_m)
+            t = trim_at_height(ac, speed_kt, height_m, GROUND_ALTITUDE_M)
             self._cache[key] = t
         return t
-
-
-def trim_at_height(ac: Aircraft, speed_kt: float, height_m: float) -> TrimResult:
-    """The still-air level-flight trim ``height_m`` above the env's ground."""
-    return trim(ac, speed_kt=speed_kt, altitude_m=GROUND_ALTITUDE_M + height_m, height_agl_m=height_m)
 
 
 def initial_condition(cfg: EnvConfig, cache: TrimCache, rng: np.random.Generator, speed_kt: float,
@@ -71,7 +66,7 @@ def initial_condition(cfg: EnvConfig, cache: TrimCache, rng: np.random.Generator
             hub[0] -= dx  # c.g. moved forward by dx: the hub moves aft relative to it
             changes["main_rotor.hub_position_m"] = hub
         ac = ac.replace(**changes)
-        t = trim_at_height(ac, speed_kt, cfg.height_m)
+        t = trim_at_height(ac, speed_kt, cfg.height_m, GROUND_ALTITUDE_M)
     else:
         t = cache.get(ac, speed_kt, cfg.height_m)
     x = t.state.copy()
@@ -175,6 +170,12 @@ class SimCore:
         return self.reasons[codes + self.n_physics_codes]
 
 
+def target_info(core: SimCore, row: int) -> dict[str, float]:
+    """``info["target"]`` of one row: the task's ``target_fields`` as floats."""
+    t = core.task[row]
+    return {k: float(t[j]) for k, j in core.cfg.task.target_fields}
+
+
 def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
     """``info`` of one row (``row``: python floats and strings) or of all rows (``None``: arrays).
 
@@ -185,11 +186,11 @@ def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
     """
     task = core.cfg.task
     if row is not None:
-        x, aux, w, t = core.x[row], core.aux[row], core.wind[row], core.task[row]
+        x, aux, w = core.x[row], core.aux[row], core.wind[row]
         info: dict[str, Any] = {"state": dict(zip(STATE_INFO_NAMES, x[_STATE_INFO_INDEX].tolist()))}
         info["state"].update(zip(OUTPUT_INFO_NAMES, aux.tolist()))
         info["wind"] = {k: float(w[j]) for k, j in WIND_INFO}
-        info["target"] = {k: float(t[j]) for k, j in task.target_fields}
+        info["target"] = target_info(core, row)
         info["time_s"] = int(core.steps[row]) / core.cfg.control_hz
         if reset:
             info["trim_action"] = core.trim_actions[row].copy()

@@ -23,7 +23,7 @@ from ..physics.aircraft import Aircraft
 from ..wind import WindConfig
 from .config import EnvConfig, check_action, make_config
 from .controls import ControlMapping
-from .core import SimCore, core_info
+from .core import SimCore, core_info, target_info
 from .registration import resolve_task
 from .task import Task
 
@@ -215,7 +215,7 @@ class HeliEnv(EnvInterface, gym.Env):
     @property
     def target(self) -> dict[str, float]:
         """The current episode's target (``info["target"]``)."""
-        return core_info(self._core, 0, reset=True)["target"]
+        return target_info(self._core, 0)
 
     def _frame(self, frame_cls):
         core = self._core

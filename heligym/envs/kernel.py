@@ -35,7 +35,7 @@ from ..physics.integrator import N_WORK, WORK_WIDTH, step_into
 from .controls import sticks_to_controls
 
 # reasons of the physics-failure codes, indexed by -code
-PHYSICS_REASONS = {-cv.STATUS_NONFINITE: "nonfinite", -cv.STATUS_DIVERGED: "diverged"}
+PHYSICS_REASONS = {-status: reason for status, reason in cv.STATUS_REASONS.items()}
 
 
 def _env_step(x, action, wind, prm, ctrl, task, dt, n_sub, x_out, aux, obs, rew, terms, code):

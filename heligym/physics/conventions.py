@@ -66,6 +66,7 @@ N_AUX = 16
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 STATUS_DIVERGED = 2
+STATUS_REASONS = {STATUS_NONFINITE: "nonfinite", STATUS_DIVERGED: "diverged"}  # termination_reason
 # fmt: on
 
 STATE_NAMES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x", "y", "z")
