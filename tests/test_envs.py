@@ -111,6 +111,22 @@ def test_bad_actions_raise(bad, msg):
         env.step(np.array(bad, dtype=object) if isinstance(bad[0], str) else np.array(bad, dtype=float))
 
 
+def test_rejected_action_changes_nothing_and_any_float_form_steps_alike():
+    # the single env clips the sticks straight into its action row: a rejected action must
+    # leave it (and so the next step) as it was, and float32, float64 and a list must step alike
+    envs = [gym.make("heligym/Hover-v0").unwrapped for _ in range(3)]
+    for e in envs:
+        e.reset(seed=3)
+    a = [0.1, -0.2, 0.3, 1.7]
+    with pytest.raises(ValueError, match=r"action\[1\]=nan"):
+        envs[0].step([0.5, np.nan, 0.0, 0.0])
+    assert np.array_equal(envs[0]._core.action[0], envs[1]._core.action[0])
+    outs = [e.step(x)[0] for e, x in zip(envs, (np.array(a, np.float32), np.array(a, np.float32).astype(float),
+                                                [float(v) for v in np.array(a, np.float32)]))]
+    assert np.array_equal(outs[0], outs[1]) and np.array_equal(outs[0], outs[2])
+    assert envs[0]._core.action[0].tolist() == [float(np.float32(v)) for v in a[:3]] + [1.0]
+
+
 def test_out_of_range_actions_are_clipped():
     a = gym.make("heligym/Hover-v0").unwrapped
     b = gym.make("heligym/Hover-v0").unwrapped

@@ -281,27 +281,47 @@ def check_reset_options(cfg: EnvConfig, options: dict | None) -> tuple[float, bo
 
 @njit(cache=True)
 def _clip_unit(a, out) -> int:
-    """``out`` = ``a`` clipped to [-1, 1] (flat arrays); the index of the first non-finite
-    element, or -1 (one compiled pass instead of four numpy calls on the step path)."""
+    """``out`` = ``a`` clipped to [-1, 1] (flat arrays, float32 or float64); the index of the
+    first non-finite element, or -1. ``out`` is written only when every element is finite
+    (one compiled pass instead of four numpy calls on the step path)."""
+    for i in range(a.size):
+        if not math.isfinite(a[i]):
+            return i
     for i in range(a.size):
         v = a[i]
-        if not math.isfinite(v):
-            return i
         out[i] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
     return -1
 
 
-def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
-    """float64 copy of ``action`` clipped to [-1, 1]; ValueError naming a NaN/inf element."""
+def _as_float_array(action: Any) -> np.ndarray:
+    """``action`` as a float32 or float64 array (no copy when it is one already)."""
+    if type(action) is np.ndarray and (action.dtype == np.float32 or action.dtype == np.float64):
+        return action
     try:
-        a = np.asarray(action, dtype=np.float64)
+        return np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"action={action!r} cannot be converted to float: {exc}") from exc
-    if a.shape != shape:
-        raise ValueError(f"action has shape {a.shape}, expected {shape}")
-    out = np.empty(shape)
-    if _clip_unit(a.reshape(-1), out.reshape(-1)) < 0:
-        return out
+
+
+def _not_finite(a: np.ndarray) -> ValueError:
     idx = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
     where = idx[0] if len(idx) == 1 else idx
-    raise ValueError(f"action[{where}]={a[idx]} is not finite")
+    return ValueError(f"action[{where}]={a[idx]} is not finite")
+
+
+def clip_action_into(action: Any, out: np.ndarray) -> None:
+    """Write ``action`` clipped to [-1, 1] into ``out`` (float64, the expected shape, flat or
+    contiguous); ValueError naming a wrong shape or a NaN/inf element (``out`` then unchanged)."""
+    a = _as_float_array(action)
+    if a.shape != out.shape:
+        raise ValueError(f"action has shape {a.shape}, expected {out.shape}")
+    flat = a if a.ndim == 1 else a.reshape(-1)
+    if _clip_unit(flat, out if out.ndim == 1 else out.reshape(-1)) >= 0:
+        raise _not_finite(a)
+
+
+def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """float64 copy of ``action`` clipped to [-1, 1]; ValueError naming a NaN/inf element."""
+    out = np.empty(shape)
+    clip_action_into(action, out)
+    return out

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
+from itertools import chain
+from operator import itemgetter
 from typing import Any
 
 import numpy as np
@@ -202,10 +205,18 @@ class SimCore:
         self.reasons = np.array(phys + [""] + list(task.termination_reasons), dtype=object)
         self.target_names = tuple(k for k, _ in task.target_fields)
         self.target_index = np.array([j for _, j in task.target_fields], dtype=np.int64)
+        self.target_get = _tuple_getter(self.target_index) if task.target_fields else (lambda seq: ())
         # engine failure events (Task.engine_failure_slots): the step of each row's failure (-1: none)
         self._failure = task.engine_failure_slots
         self.failure_step = np.full(n, -1, np.int64)
         self.failure_engines = np.zeros(n)
+        # the step kernel's arguments, built once for each way round of x and x_next (they swap
+        # every step): a step passes a ready tuple instead of reading 18 attributes
+        tail = (self.aux, self.obs, self.reward, self.terms, self.code, self._scratch)
+        head = (self.action, self.wind, self.prm, self.ctrl, self.servo, self.servo_par, self.servo_ideal,
+                self.task, cfg.dt, cfg.n_sub)
+        self._step_args = ((self.x,) + head + (self.x_next,) + tail, (self.x_next,) + head + (self.x,) + tail)
+        self._parity = 0
 
     def reset_row(self, i: int, rng: np.random.Generator, options: dict | None) -> None:
         """Reset row ``i`` to its trimmed initial condition (draws from ``rng`` in a fixed order)."""
@@ -245,19 +256,19 @@ class SimCore:
         self._observe_kernel(self.x[sl], self.aux[sl], self.task[sl], self.action[sl], self.obs[sl],
                              self.reward[sl], self.terms[sl])
 
-    def step(self, actions: np.ndarray) -> None:
-        """One agent step of every row with clipped sticks ``actions`` (N, 4)."""
-        self.action[:] = actions
-        cfg = self.cfg
+    def step(self, actions: np.ndarray | None = None) -> None:
+        """One agent step of every row with clipped sticks ``actions`` (N, 4); ``None``: the
+        sticks already written to ``self.action`` (``config.clip_action_into``, no copy)."""
+        if actions is not None:
+            self.action[:] = actions
         if self._failure is not None:  # engine failures due at this step, before it is integrated
             hit = self.steps == self.failure_step
             if hit.any():
                 self.prm[hit, ip.OPT_ENGINES_FAILED] = self.failure_engines[hit]
         if self.field is not None:  # wind at the start of the step, held over it
             self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, self.wind)
-        self._step_kernel(self.x, self.action, self.wind, self.prm, self.ctrl, self.servo, self.servo_par,
-                          self.servo_ideal, self.task, cfg.dt, cfg.n_sub, self.x_next, self.aux, self.obs,
-                          self.reward, self.terms, self.code, self._scratch)
+        self._step_kernel(*self._step_args[self._parity])
+        self._parity ^= 1
         self.x, self.x_next = self.x_next, self.x
         self.steps += 1
         if self.field is not None:
@@ -268,9 +279,24 @@ class SimCore:
         return self.reasons[codes + self.n_physics_codes]
 
 
+def _tuple_getter(indices) -> Callable[[Sequence[float]], tuple]:
+    """picks ``indices`` from a list as a tuple (``itemgetter``, a tuple for one index too)."""
+    idx = [int(i) for i in indices]
+    if len(idx) == 1:
+        j = idx[0]
+        return lambda seq: (seq[j],)
+    return itemgetter(*idx)
+
+
+# info of one row: the rows go to python lists once (tolist) and the entries are picked from
+# the lists (cheaper than numpy indexing per entry on the single env's step path)
+_STATE_GET = _tuple_getter(_STATE_INFO_INDEX)
+_WIND_GET = _tuple_getter(_WIND_INDEX)
+
+
 def target_info(core: SimCore, row: int) -> dict[str, float]:
     """``info["target"]`` of one row: the task's ``target_fields`` as floats."""
-    return dict(zip(core.target_names, core.task[row].take(core.target_index).tolist()))
+    return dict(zip(core.target_names, core.target_get(core.task[row].tolist())))
 
 
 def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
@@ -285,9 +311,8 @@ def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
     if row is not None:
         # one tolist per array: python floats without a float() call per entry
         info: dict[str, Any] = {"state": dict(zip(_STATE_AND_OUTPUT_NAMES,
-                                                  core.x[row].take(_STATE_INFO_INDEX).tolist()
-                                                  + core.aux[row].tolist()))}
-        info["wind"] = dict(zip(_WIND_NAMES, core.wind[row].take(_WIND_INDEX).tolist()))
+                                                  chain(_STATE_GET(core.x[row].tolist()), core.aux[row].tolist())))}
+        info["wind"] = dict(zip(_WIND_NAMES, _WIND_GET(core.wind[row].tolist())))
         info["target"] = target_info(core, row)
         info["time_s"] = int(core.steps[row]) / core.cfg.control_hz
         if reset:

@@ -21,7 +21,7 @@ from ..physics import conventions as cv
 from ..physics import parameters as ip
 from ..physics.aircraft import Aircraft
 from ..wind import WindConfig
-from .config import EnvConfig, check_action, make_config
+from .config import EnvConfig, clip_action_into, make_config
 from .controls import ControlMapping
 from .core import SimCore, core_info, target_info
 from .registration import resolve_task
@@ -170,10 +170,19 @@ class HeliEnv(EnvInterface, gym.Env):
         self.observation_space = gym.spaces.Box(-spec.obs_limit, spec.obs_limit, (spec.n_obs,), np.float32)
         self.obs_names = spec.obs_names
         self._core = SimCore(self.config, 1, parallel=False)
+        self._action_row = self._core.action[0]  # the step writes the clipped sticks here
+        self._obs_row = self._core.obs[0]
         self._sensors = SensorStream(SensorModel(self.config.sensors, spec.obs_names, self.config.control_hz,
                                                  -spec.obs_limit, spec.obs_limit))
+        self._sensing = not self._sensors.is_ideal
         self._trail: deque = deque(maxlen=250)
         self._renderer = None
+
+    def __setstate__(self, state: dict) -> None:
+        # pickle and deepcopy copy the row views as separate arrays: make them views again
+        self.__dict__.update(state)
+        self._action_row = self._core.action[0]
+        self._obs_row = self._core.obs[0]
 
     # -- gymnasium API -------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -190,7 +199,8 @@ class HeliEnv(EnvInterface, gym.Env):
 
     def step(self, action):
         core = self._core
-        core.step(check_action(action, (4,))[None, :])
+        clip_action_into(action, self._action_row)
+        core.step()
         terminated = int(core.code[0]) != 0
         truncated = (not terminated) and int(core.steps[0]) >= self.config.max_steps
         if self.render_mode is not None:  # the flown track, for the renderer only
@@ -198,7 +208,9 @@ class HeliEnv(EnvInterface, gym.Env):
         info = core_info(core, 0, reset=False)
         if self.render_mode == "human":
             self.render()
-        obs = self._sense(core.obs[0].astype(np.float32), info, None, reset=False)
+        obs = self._obs_row.astype(np.float32)
+        if self._sensing:
+            obs = self._sense(obs, info, None, reset=False)
         return obs, float(core.reward[0]), terminated, truncated, info
 
     def _sense(self, obs: np.ndarray, info: dict, seed: int | None, reset: bool) -> np.ndarray:

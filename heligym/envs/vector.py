@@ -19,7 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from .config import check_action, make_config
+from .config import clip_action_into, make_config
 from .core import SimCore, core_info
 from .env import EnvInterface
 from .registration import resolve_task
@@ -94,7 +94,8 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
 
     def step(self, actions):
         core = self._core
-        core.step(check_action(actions, (self.num_envs, 4)))
+        clip_action_into(actions, core.action)
+        core.step()
         terminated = core.code != 0
         truncated = ~terminated & (core.steps >= self.config.max_steps)
         extra: dict[str, Any] = {}
