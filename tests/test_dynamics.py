@@ -53,9 +53,9 @@ def test_batch_equals_single_runs_bit_for_bit(bo105, uh60a):
     xs = x.copy()
     for _ in range(50):
         u = np.array([t.control_vector for t in trims]) + rng.normal(0, 0.01, (n, 4))
-        out = np.empty_like(xb)
-        aux = np.empty((n, cv.N_AUX))
-        st = np.empty(n, np.int64)
+        out = np.full_like(xb, np.nan)
+        aux = np.full((n, cv.N_AUX), np.nan)
+        st = np.full(n, -99, np.int64)  # never a status: the kernel must write each row's
         step_batch(xb, u, wind, prm, 0.01, 2, out, aux, st)
         xb = out
         for i in range(n):
@@ -143,3 +143,26 @@ def test_outputs_are_consistent(bo105_hover):
     assert aux[cv.A_THRUST] == pytest.approx(2200.0 * 9.80665, rel=0.02)
     assert aux[cv.A_POWER] > aux[cv.A_POWER_MR] + aux[cv.A_POWER_TR]
     assert aux[cv.A_AIRSPEED] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_raw_view_writes_through_and_passes_other_layouts_unchanged():
+    # the kernels' count-free row views (integrator.raw_view) must alias their array: a store
+    # through a row of the view is a store into the caller's array; a strided array passes as is
+    from numba import njit
+
+    from heligym.physics.integrator import raw_view
+
+    @njit
+    def fill(a, k):
+        v = raw_view(a)
+        for i in range(v.shape[0]):
+            row = v[i]
+            row[0] = k * i
+        return v.ctypes.data == a.ctypes.data
+
+    a = np.zeros((5, 3))
+    assert fill(a, 2.0)
+    assert a[:, 0].tolist() == [0.0, 2.0, 4.0, 6.0, 8.0] and not a[:, 1:].any()
+    b = np.zeros((5, 6))[:, ::2]  # not C-contiguous
+    assert fill(b, 1.0)
+    assert b[:, 0].tolist() == [0.0, 1.0, 2.0, 3.0, 4.0]

@@ -6,7 +6,8 @@ the servos (``physics.actuators``, skipped when ideal) and RK4 substeps of the p
 ``reward`` and ``terminate``. ``compile_task_kernels`` makes a copy of the template whose
 globals ``observe``, ``reward`` and ``terminate`` are the task's functions, compiled serial
 (single env, no thread start-up per step) and parallel (vector env) from one source; without
-fastmath both give identical floating-point results. A new task therefore never edits this
+fastmath both give identical floating-point results. The serial kernel enters the template
+through ``_env_step_raw_rows``, which hands it views without reference counts. A new task therefore never edits this
 file or the physics.
 
 numba caches each binding under a name that carries a hash of the source of the task
@@ -34,7 +35,7 @@ from numba import njit, prange
 
 from ..physics import conventions as cv
 from ..physics.actuators import servo_substep
-from ..physics.integrator import N_WORK, step_into
+from ..physics.integrator import N_WORK, raw_view, step_into
 from .controls import sticks_to_controls
 
 # scratch rows per env row: the RK4 work space, then the commanded and the servos' controls
@@ -80,6 +81,18 @@ def _env_step(x, action, wind, prm, ctrl, servo, servo_par, ideal, task, dt, n_s
             code[i] = -status
         else:
             code[i] = terminate(x_out[i], aux[i], task[i])  # noqa: F821
+
+
+def _env_step_raw_rows(x, action, wind, prm, ctrl, servo, servo_par, ideal, task, dt, n_sub, x_out, aux, obs, rew,
+                      terms, code, scratch):
+    """The serial kernel: ``_env_step`` (bound as ``step_body``) on views of its arguments
+    that carry no reference counts (``physics.integrator.raw_view``: numba would otherwise
+    count every row view, about a sixth of a single env's step). The parallel kernel is
+    ``_env_step`` itself: in a ``prange`` function the stores into an array returned by a
+    call are dropped as dead (numba 0.68), and a parallel loop's rows carry no counts."""
+    step_body(raw_view(x), raw_view(action), raw_view(wind), raw_view(prm), raw_view(ctrl),  # noqa: F821
+              raw_view(servo), raw_view(servo_par), ideal, raw_view(task), dt, n_sub, raw_view(x_out),
+              raw_view(aux), raw_view(obs), raw_view(rew), raw_view(terms), raw_view(code), raw_view(scratch))
 
 
 def _env_observe(x, aux, task, action, obs, rew, terms):
@@ -140,8 +153,9 @@ def compile_task_kernels(observe, reward, terminate) -> TaskKernels:
     stem = re.sub(r"\W", "_", getattr(observe.py_func, "__module__", "task")) + "_" + digest
     fns = {"observe": observe, "reward": reward, "terminate": terminate}
     cache = all(_importable(fn.py_func.__module__) for fn in fns.values())
+    body = _bind(_env_step, f"env_step_body_{stem}", fns, parallel=False, cache=cache)
     kernels = TaskKernels(
-        _bind(_env_step, f"env_step_{stem}", fns, parallel=False, cache=cache),
+        _bind(_env_step_raw_rows, f"env_step_{stem}", {"step_body": body}, parallel=False, cache=cache),
         _bind(_env_step, f"env_step_parallel_{stem}", fns, parallel=True, cache=cache),
         _bind(_env_observe, f"env_observe_{stem}", fns, parallel=False, cache=cache),
     )

@@ -9,7 +9,9 @@ and keeps the last good state, so a diverged state is never returned.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import carray, njit, prange, types
+from numba.core import cgutils
+from numba.extending import intrinsic, overload
 
 from . import conventions as cv
 from .dynamics import check_state, derivative
@@ -17,6 +19,45 @@ from .dynamics import check_state, derivative
 # scratch rows used by one RK4 step: k1..k4, the trial state, and an output buffer
 N_WORK = 6
 WORK_WIDTH = max(cv.N_STATE, cv.N_AUX)
+
+
+@intrinsic
+def _address_as_voidptr(typingctx, address):
+    """The integer ``address`` as a void pointer (for ``numba.carray``)."""
+    sig = types.voidptr(address)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], cgutils.voidptr_t)
+
+    return sig, codegen
+
+
+def raw_view(a):
+    """``a`` itself outside compiled code; see the compiled overload below."""
+    return a
+
+
+@overload(raw_view)
+def _raw_view(a):
+    """In compiled code: a view of a C-contiguous array that carries no reference count.
+
+    Every ``x[i]`` a batch loop takes is a new array view, and numba increments and decrements
+    an atomic reference count for each: with the dozen row views of an env step that costs
+    about a tenth of the step (measured: 0.70 -> 0.62 us per derivative evaluation called
+    on row views). A view of a ``numba.carray`` of the same memory has no count to keep. Only
+    for arrays the caller holds for the whole call (the kernels' arguments), never for a
+    temporary the compiled code owns (numba frees it after its last use), and never in a
+    function with a ``prange`` loop (the parallel loop's own stores into it are lost; in a
+    function it calls they are kept). Any other layout or dtype is passed through unchanged.
+    """
+    if isinstance(a, types.Array) and a.layout == "C" and a.dtype in (types.float64, types.int64):
+        dt = np.float64 if a.dtype == types.float64 else np.int64
+
+        def impl(a):
+            return carray(_address_as_voidptr(a.ctypes.data), a.shape, dt)
+
+        return impl
+    return lambda a: a
 
 
 @njit(cache=True, error_model="numpy")
@@ -27,6 +68,9 @@ def step_into(x, u, wind, prm, dt, n_sub, x_out, aux, work) -> int:
     allocator; the arithmetic is exactly ``step``'s.
     """
     n = x.shape[0]  # N_STATE, or N_RIGID for a constant-speed rigid-body state
+    # the caller holds every argument for the call: views without reference counts (raw_view)
+    x, u, wind, prm, x_out, aux, work = raw_view(x), raw_view(u), raw_view(wind), raw_view(prm), \
+        raw_view(x_out), raw_view(aux), raw_view(work)
     k1 = work[0, :n]
     k2 = work[1, :n]
     k3 = work[2, :n]
@@ -81,6 +125,8 @@ def step_batch(x, u, wind, prm, dt, n_sub, x_out, aux, status):
     ``aux`` is (N, N_AUX), or (N, 0) to skip the outputs (one derivative evaluation fewer).
     Each row runs exactly the code of ``step``, so a row equals its single-aircraft run.
     """
+    # no raw_view here: a prange loop's own stores into a raw view are lost (numba 0.6x
+    # parfors); step_into takes its raw views inside each row
     work = np.empty((x.shape[0], N_WORK, WORK_WIDTH))
     for i in prange(x.shape[0]):
         status[i] = step_into(x[i], u[i], wind[i], prm[i], dt, n_sub, x_out[i], aux[i], work[i])
