@@ -243,3 +243,26 @@ def test_rotor_loads_rotate_with_the_in_plane_wind(prm):
         assert rot[3] == pytest.approx(base[3] * c - base[4] * s, rel=1e-9, abs=1e-6)
         assert rot[4] == pytest.approx(base[3] * s + base[4] * c, rel=1e-9, abs=1e-6)
         assert rot[5] == pytest.approx(base[5], rel=1e-12)
+
+
+def test_vortex_ring_root_brackets_the_residual_sign_change():
+    # the near-axial-descent inflow (Newton on the empirical curve) is the root of
+    # r(x) = x - kg lambda_h(x) f(-muz / lambda_h(x)), CT(x) = kct (ct0 - (x - muz)/2): r changes
+    # sign within 1e-13 of it, from hover-like descent to deep vortex ring and near zero thrust
+    from heligym.physics.rotor import _axial_empirical_root, empirical_axial_ratio
+
+    def r(x, ct0, kct, muz, kg):
+        ct = kct * (ct0 - 0.5 * (x - muz))
+        if ct <= 0.0:
+            return x
+        lh = math.sqrt(0.5 * ct)
+        return x - kg * lh * empirical_axial_ratio(-muz / lh)
+
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        kct = 10 ** rng.uniform(-13, -0.3)
+        ct = 10 ** rng.uniform(-5, -1.3)
+        muz = math.sqrt(ct / 2) * 10 ** rng.uniform(-6, 0.8)
+        kg = rng.uniform(0.75, 1.0)
+        x = _axial_empirical_root(ct / kct, kct, muz, kg)
+        assert r(x - 1e-13, ct / kct, kct, muz, kg) <= 0.0 <= r(x + 1e-13, ct / kct, kct, muz, kg)
