@@ -6,19 +6,18 @@ field and the value) and returns a frozen ``EnvConfig`` shared by the single and
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from ..physics.actuators import KEYS as ACTUATOR_KEYS
 from ..physics.actuators import actuator_spec
 from ..physics.aircraft import Aircraft, inflow_option, load_aircraft
 from ..physics.checks import check_number
 from ..wind import WindConfig, parse_wind
+from .controls import clip_sticks
 from .sensors import SensorConfig, make_sensor_config
 from .task import Task
 
@@ -279,20 +278,6 @@ def check_reset_options(cfg: EnvConfig, options: dict | None) -> tuple[float, bo
     return speed, bool(randomize)
 
 
-@njit(cache=True)
-def _clip_unit(a, out) -> int:
-    """``out`` = ``a`` clipped to [-1, 1] (flat arrays, float32 or float64); the index of the
-    first non-finite element, or -1. ``out`` is written only when every element is finite
-    (one compiled pass instead of four numpy calls on the step path)."""
-    for i in range(a.size):
-        if not math.isfinite(a[i]):
-            return i
-    for i in range(a.size):
-        v = a[i]
-        out[i] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
-    return -1
-
-
 def _as_float_array(action: Any) -> np.ndarray:
     """``action`` as a float32 or float64 array (no copy when it is one already)."""
     if type(action) is np.ndarray and (action.dtype == np.float32 or action.dtype == np.float64):
@@ -316,7 +301,7 @@ def clip_action_into(action: Any, out: np.ndarray) -> None:
     if a.shape != out.shape:
         raise ValueError(f"action has shape {a.shape}, expected {out.shape}")
     flat = a if a.ndim == 1 else a.reshape(-1)
-    if _clip_unit(flat, out if out.ndim == 1 else out.reshape(-1)) >= 0:
+    if clip_sticks(flat, out if out.ndim == 1 else out.reshape(-1)) >= 0:
         raise _not_finite(a)
 
 

@@ -9,6 +9,7 @@ so +1 is each control's maximum. The compiled step calls ``sticks_to_controls``;
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -70,3 +71,17 @@ class ControlMapping:
     def to_sticks(self, controls) -> np.ndarray:
         """Sticks (..., 4) for controls (..., 4) in rad (the inverse map); not clipped."""
         return (np.asarray(controls, dtype=float) - self.mid) / self.half
+
+
+@njit(cache=True)
+def clip_sticks(a, out) -> int:
+    """``out`` = ``a`` clipped to [-1, 1] (flat arrays, float32 or float64); the index of the
+    first non-finite element, or -1. ``out`` is written only when every element is finite
+    (one compiled pass instead of four numpy calls on the step path)."""
+    for i in range(a.size):
+        if not math.isfinite(a[i]):
+            return i
+    for i in range(a.size):
+        v = a[i]
+        out[i] = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
+    return -1

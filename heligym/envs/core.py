@@ -256,9 +256,15 @@ class SimCore:
         self._observe_kernel(self.x[sl], self.aux[sl], self.task[sl], self.action[sl], self.obs[sl],
                              self.reward[sl], self.terms[sl])
 
-    def step(self, actions: np.ndarray | None = None) -> None:
+    def step(self, actions: np.ndarray | None = None, sticks: np.ndarray | None = None) -> int:
         """One agent step of every row with clipped sticks ``actions`` (N, 4); ``None``: the
-        sticks already written to ``self.action`` (``config.clip_action_into``, no copy)."""
+        sticks already written to ``self.action`` (``config.clip_action_into``, no copy).
+
+        ``sticks`` (serial core only; C-contiguous floats, N x 4 of them): the agent's raw
+        sticks, checked and clipped inside the step kernel (one compiled call per step).
+        Returns -1, or the flat index of the first non-finite stick: then nothing is stepped
+        and ``self.action`` is unchanged.
+        """
         if actions is not None:
             self.action[:] = actions
         if self._failure is not None:  # engine failures due at this step, before it is integrated
@@ -267,12 +273,18 @@ class SimCore:
                 self.prm[hit, ip.OPT_ENGINES_FAILED] = self.failure_engines[hit]
         if self.field is not None:  # wind at the start of the step, held over it
             self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, self.wind)
-        self._step_kernel(*self._step_args[self._parity])
+        if sticks is None:
+            self._step_kernel(*self._step_args[self._parity])
+        else:
+            bad = self._step_kernel(*self._step_args[self._parity], sticks)
+            if bad >= 0:
+                return bad
         self._parity ^= 1
         self.x, self.x_next = self.x_next, self.x
         self.steps += 1
         if self.field is not None:
             self.field.advance()
+        return -1
 
     def reason(self, codes: np.ndarray) -> np.ndarray:
         """termination_reason strings of termination codes (object array)."""

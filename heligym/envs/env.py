@@ -21,7 +21,7 @@ from ..physics import conventions as cv
 from ..physics import parameters as ip
 from ..physics.aircraft import Aircraft
 from ..wind import WindConfig
-from .config import EnvConfig, clip_action_into, make_config
+from .config import EnvConfig, _as_float_array, _not_finite, make_config
 from .controls import ControlMapping
 from .core import SimCore, core_info, target_info
 from .registration import resolve_task
@@ -170,7 +170,6 @@ class HeliEnv(EnvInterface, gym.Env):
         self.observation_space = gym.spaces.Box(-spec.obs_limit, spec.obs_limit, (spec.n_obs,), np.float32)
         self.obs_names = spec.obs_names
         self._core = SimCore(self.config, 1, parallel=False)
-        self._action_row = self._core.action[0]  # the step writes the clipped sticks here
         self._obs_row = self._core.obs[0]
         self._sensors = SensorStream(SensorModel(self.config.sensors, spec.obs_names, self.config.control_hz,
                                                  -spec.obs_limit, spec.obs_limit))
@@ -179,9 +178,8 @@ class HeliEnv(EnvInterface, gym.Env):
         self._renderer = None
 
     def __setstate__(self, state: dict) -> None:
-        # pickle and deepcopy copy the row views as separate arrays: make them views again
+        # pickle and deepcopy copy the row view as a separate array: make it a view again
         self.__dict__.update(state)
-        self._action_row = self._core.action[0]
         self._obs_row = self._core.obs[0]
 
     # -- gymnasium API -------------------------------------------------------------------
@@ -199,8 +197,13 @@ class HeliEnv(EnvInterface, gym.Env):
 
     def step(self, action):
         core = self._core
-        clip_action_into(action, self._action_row)
-        core.step()
+        a = _as_float_array(action)
+        if a.shape != (4,):
+            raise ValueError(f"action has shape {a.shape}, expected (4,)")
+        if not a.flags.c_contiguous:
+            a = np.ascontiguousarray(a)
+        if core.step(sticks=a) >= 0:  # checked and clipped in the step kernel
+            raise _not_finite(a)
         terminated = int(core.code[0]) != 0
         truncated = (not terminated) and int(core.steps[0]) >= self.config.max_steps
         if self.render_mode is not None:  # the flown track, for the renderer only

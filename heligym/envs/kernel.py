@@ -36,7 +36,7 @@ from numba import njit, prange
 from ..physics import conventions as cv
 from ..physics.actuators import servo_substep
 from ..physics.integrator import N_WORK, raw_view, step_into
-from .controls import sticks_to_controls
+from .controls import clip_sticks, sticks_to_controls
 
 # scratch rows per env row: the RK4 work space, then the commanded and the servos' controls
 SCRATCH_ROWS = N_WORK + 2
@@ -84,15 +84,25 @@ def _env_step(x, action, wind, prm, ctrl, servo, servo_par, ideal, task, dt, n_s
 
 
 def _env_step_raw_rows(x, action, wind, prm, ctrl, servo, servo_par, ideal, task, dt, n_sub, x_out, aux, obs, rew,
-                      terms, code, scratch):
+                      terms, code, scratch, sticks=None):
     """The serial kernel: ``_env_step`` (bound as ``step_body``) on views of its arguments
     that carry no reference counts (``physics.integrator.raw_view``: numba would otherwise
     count every row view, about a sixth of a single env's step). The parallel kernel is
     ``_env_step`` itself: in a ``prange`` function the stores into an array returned by a
-    call are dropped as dead (numba 0.68), and a parallel loop's rows carry no counts."""
+    call are dropped as dead (numba 0.68), and a parallel loop's rows carry no counts.
+
+    ``sticks`` (optional, C-contiguous, ``action.size`` floats): the agent's raw sticks, checked
+    and clipped to [-1, 1] into ``action`` first (``controls.clip_sticks``), so that a single env
+    step is one compiled call. Returns the flat index of the first non-finite stick (nothing
+    is then written or stepped), or -1."""
+    if sticks is not None:
+        bad = clip_sticks(sticks.reshape(sticks.size), action.reshape(action.size))
+        if bad >= 0:
+            return bad
     step_body(raw_view(x), raw_view(action), raw_view(wind), raw_view(prm), raw_view(ctrl),  # noqa: F821
               raw_view(servo), raw_view(servo_par), ideal, raw_view(task), dt, n_sub, raw_view(x_out),
               raw_view(aux), raw_view(obs), raw_view(rew), raw_view(terms), raw_view(code), raw_view(scratch))
+    return -1
 
 
 def _env_observe(x, aux, task, action, obs, rew, terms):
@@ -109,7 +119,7 @@ class TaskKernels(NamedTuple):
 
 
 def _bind(template, name: str, functions: dict, parallel: bool, cache: bool):
-    f = types.FunctionType(template.__code__, {**template.__globals__, **functions}, name)
+    f = types.FunctionType(template.__code__, {**template.__globals__, **functions}, name, template.__defaults__)
     f.__qualname__ = name
     f.__module__ = template.__module__
     f.__doc__ = template.__doc__
@@ -155,7 +165,8 @@ def compile_task_kernels(observe, reward, terminate) -> TaskKernels:
     cache = all(_importable(fn.py_func.__module__) for fn in fns.values())
     body = _bind(_env_step, f"env_step_body_{stem}", fns, parallel=False, cache=cache)
     kernels = TaskKernels(
-        _bind(_env_step_raw_rows, f"env_step_{stem}", {"step_body": body}, parallel=False, cache=cache),
+        _bind(_env_step_raw_rows, f"env_step_{stem}", {"step_body": body}, parallel=False,
+              cache=cache),
         _bind(_env_step, f"env_step_parallel_{stem}", fns, parallel=True, cache=cache),
         _bind(_env_observe, f"env_observe_{stem}", fns, parallel=False, cache=cache),
     )
