@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import heligym  # noqa: F401  (registers the environments)
+from heligym.envs.core import WIND_INFO
 from heligym.envs.tracking import OBS_NAMES
 
 from .conftest import assert_vector_matches_singles
@@ -125,6 +126,26 @@ def test_rejected_action_changes_nothing_and_any_float_form_steps_alike():
                                                 [float(v) for v in np.array(a, np.float32)]))]
     assert np.array_equal(outs[0], outs[1]) and np.array_equal(outs[0], outs[2])
     assert envs[0]._core.action[0].tolist() == [float(np.float32(v)) for v in a[:3]] + [1.0]
+
+
+def test_info_dicts_are_fresh_each_step_and_follow_the_wind():
+    # info["target"] and info["wind"] come from a per-row memo when their arrays did not change:
+    # each step must still hand out its own dicts, equal to a fresh build, and follow a change
+    env = gym.make("heligym/GustRejection-v0", wind={"turbulence": {"intensity": "moderate"}}).unwrapped
+    _, info = env.reset(seed=2)
+    a = info["trim_action"]
+    first = env.step(a)[4]
+    first["target"]["x"] = 123.0
+    first["wind"]["n"] = 99.0
+    winds = []
+    for _ in range(5):
+        info = env.step(a)[4]
+        assert info["target"]["x"] != 123.0 and info["wind"]["n"] != 99.0
+        core = env._core
+        assert info["wind"] == {k: float(core.wind[0, j]) for k, j in WIND_INFO}
+        assert info["target"] == {k: float(core.task[0, j]) for k, j in env.config.task.target_fields}
+        winds.append(info["wind"]["n"])
+    assert len(set(winds)) > 1  # turbulence: the wind changes from step to step
 
 
 def test_out_of_range_actions_are_clipped():

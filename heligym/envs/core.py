@@ -206,6 +206,7 @@ class SimCore:
         self.target_names = tuple(k for k, _ in task.target_fields)
         self.target_index = np.array([j for _, j in task.target_fields], dtype=np.int64)
         self.target_get = _tuple_getter(self.target_index) if task.target_fields else (lambda seq: ())
+        self.info_memo: dict = {}  # the last info dicts of each row (``_memo_dict``)
         # engine failure events (Task.engine_failure_slots): the step of each row's failure (-1: none)
         self._failure = task.engine_failure_slots
         self.failure_step = np.full(n, -1, np.int64)
@@ -306,9 +307,23 @@ _STATE_GET = _tuple_getter(_STATE_INFO_INDEX)
 _WIND_GET = _tuple_getter(_WIND_INDEX)
 
 
+def _memo_dict(memo: dict, key, names: tuple, row: np.ndarray, getter) -> dict[str, float]:
+    """``dict(zip(names, getter(row.tolist())))``, from ``memo[key]`` when ``row`` holds the
+    same bytes as at the last call (bytes, so -0.0 and 0.0 stay apart), as a copy: a caller
+    may edit what it gets. The target and the calm-air wind of a row stay the same step after
+    step, and comparing bytes is cheaper than building the dict."""
+    raw = row.tobytes()
+    last = memo.get(key)
+    if last is not None and last[0] == raw:
+        return last[1].copy()
+    out = dict(zip(names, getter(row.tolist())))
+    memo[key] = (raw, out.copy())
+    return out
+
+
 def target_info(core: SimCore, row: int) -> dict[str, float]:
     """``info["target"]`` of one row: the task's ``target_fields`` as floats."""
-    return dict(zip(core.target_names, core.target_get(core.task[row].tolist())))
+    return _memo_dict(core.info_memo, ("target", row), core.target_names, core.task[row], core.target_get)
 
 
 def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
@@ -324,7 +339,7 @@ def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
         # one tolist per array: python floats without a float() call per entry
         info: dict[str, Any] = {"state": dict(zip(_STATE_AND_OUTPUT_NAMES,
                                                   chain(_STATE_GET(core.x[row].tolist()), core.aux[row].tolist())))}
-        info["wind"] = dict(zip(_WIND_NAMES, _WIND_GET(core.wind[row].tolist())))
+        info["wind"] = _memo_dict(core.info_memo, ("wind", row), _WIND_NAMES, core.wind[row], _WIND_GET)
         info["target"] = target_info(core, row)
         info["time_s"] = int(core.steps[row]) / core.cfg.control_hz
         if reset:
