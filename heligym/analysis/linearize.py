@@ -101,12 +101,14 @@ class LinearModel:
         Names come from the eigenvector in physical scale (``mode_shares``: every component as
         an angle), so metres per second and radians compare alike on any aircraft. Real roots: the
         dominant motion (roll, pitch, heave, yaw, speed, sideslip; a slow roll/sideslip root is
-        the spiral). Pairs: a fast pair with both pitch and roll is the coupled pitch/roll
-        oscillation of articulated rotors; a pair of almost only heading and heave the
-        heave-yaw oscillation (torque coupling, in hover); the slow pair (below 1 rad/s) with most speed
-        change in it (at least 10 %) is the phugoid; the lateral pair (above 0.5 rad/s) with most sideslip and yaw is
-        the dutch roll (the "lateral oscillation" below 30 kt); others are a short period or a
-        lateral oscillation.
+        the spiral). Pairs: a well-damped (damping ratio above 0.5) or fast (above 2 rad/s) pair
+        with both pitch and roll (each above 0.15, together more than sideslip and yaw) is the
+        coupled pitch/roll oscillation of articulated rotors (the two subsidences merged); a pair
+        of almost only heading and heave the heave-yaw oscillation (torque coupling, in hover);
+        the slow pair (below 1 rad/s) with most speed change in it (at least 10 %) is the
+        phugoid; the lateral pair (above 0.5 rad/s) with most sideslip and yaw is the dutch roll
+        (the "lateral oscillation" below 30 kt); others are a short period or a lateral
+        oscillation.
         """
         lam, vec = np.linalg.eig(self.A)
         n_rigid = len(LIN_STATE_NAMES)
@@ -185,7 +187,11 @@ class LinearModel:
         lateral_name = "lateral oscillation" if self.trim.speed_kt < 30.0 else "dutch roll"
         # coupled pitch/roll (fast, both), then the phugoid, then the dutch roll
         for ev, sh, k in pairs:
-            if abs(ev) > 2.0 and sh["pitch"] > 0.2 and sh["roll"] > 0.2:
+            # the roll and pitch subsidences of a soft (articulated) rotor, merged into a pair by
+            # the cross-coupling Lq, Mp: well damped, with both pitch and roll and more of them
+            # than of sideslip and yaw (which a dutch roll has); or any fast pair of both
+            both = sh["pitch"] > 0.15 and sh["roll"] > 0.15 and sh["pitch"] + sh["roll"] > sh["sideslip"] + sh["yaw"]
+            if both and (abs(ev) > 2.0 or -ev.real > 0.5 * abs(ev)):
                 entries[k][0] = "pitch-roll oscillation"
             elif sh["yaw"] + sh["heave"] >= 0.8:
                 entries[k][0] = "heave-yaw oscillation"  # the torque-coupled pair in hover
