@@ -278,7 +278,7 @@ def check_reset_options(cfg: EnvConfig, options: dict | None) -> tuple[float, bo
     return speed, bool(randomize)
 
 
-def _as_float_array(action: Any) -> np.ndarray:
+def float_action(action: Any) -> np.ndarray:
     """``action`` as a float32 or float64 array (no copy when it is one already)."""
     if type(action) is np.ndarray and (action.dtype == np.float32 or action.dtype == np.float64):
         return action
@@ -288,7 +288,7 @@ def _as_float_array(action: Any) -> np.ndarray:
         raise ValueError(f"action={action!r} cannot be converted to float: {exc}") from exc
 
 
-def _not_finite(a: np.ndarray) -> ValueError:
+def nonfinite_action_error(a: np.ndarray) -> ValueError:
     idx = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
     where = idx[0] if len(idx) == 1 else idx
     return ValueError(f"action[{where}]={a[idx]} is not finite")
@@ -297,12 +297,12 @@ def _not_finite(a: np.ndarray) -> ValueError:
 def clip_action_into(action: Any, out: np.ndarray) -> None:
     """Write ``action`` clipped to [-1, 1] into ``out`` (float64, the expected shape, flat or
     contiguous); ValueError naming a wrong shape or a NaN/inf element (``out`` then unchanged)."""
-    a = _as_float_array(action)
+    a = float_action(action)
     if a.shape != out.shape:
         raise ValueError(f"action has shape {a.shape}, expected {out.shape}")
     flat = a if a.ndim == 1 else a.reshape(-1)
     if clip_sticks(flat, out if out.ndim == 1 else out.reshape(-1)) >= 0:
-        raise _not_finite(a)
+        raise nonfinite_action_error(a)
 
 
 def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:

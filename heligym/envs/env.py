@@ -21,7 +21,7 @@ from ..physics import conventions as cv
 from ..physics import parameters as ip
 from ..physics.aircraft import Aircraft
 from ..wind import WindConfig
-from .config import EnvConfig, _as_float_array, _not_finite, make_config
+from .config import EnvConfig, float_action, make_config, nonfinite_action_error
 from .controls import ControlMapping
 from .core import SimCore, core_info, target_info
 from .registration import resolve_task
@@ -197,13 +197,13 @@ class HeliEnv(EnvInterface, gym.Env):
 
     def step(self, action):
         core = self._core
-        a = _as_float_array(action)
+        a = float_action(action)
         if a.shape != (4,):
             raise ValueError(f"action has shape {a.shape}, expected (4,)")
         if not a.flags.c_contiguous:
             a = np.ascontiguousarray(a)
         if core.step(sticks=a) >= 0:  # checked and clipped in the step kernel
-            raise _not_finite(a)
+            raise nonfinite_action_error(a)
         terminated = int(core.code[0]) != 0
         truncated = (not terminated) and int(core.steps[0]) >= self.config.max_steps
         if self.render_mode is not None:  # the flown track, for the renderer only
