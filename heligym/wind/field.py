@@ -105,9 +105,11 @@ def _wind_rows(t, v_ref, heading, gusts, tx, c, part_x, part_z, steady, shear_ki
 
 
 @njit(cache=True, error_model="numpy")
-def _advance_rows(tx, ad, lq, noise, noise_i):
+def _advance_rows(tx, ad, lq, noise, noise_i, new) -> bool:
+    """One filter step of every row (``new``: (nx,) scratch); True if a row has used up its
+    block of noise (it is drawn again before the next step)."""
     n, nx = tx.shape
-    new = np.empty(nx)
+    spent = False
     for i in range(n):
         j = noise_i[i]
         for a in range(nx):
@@ -118,6 +120,8 @@ def _advance_rows(tx, ad, lq, noise, noise_i):
         for a in range(nx):
             tx[i, a] = new[a]
         noise_i[i] = j + 1
+        spent = spent or j + 1 >= noise.shape[1]
+    return spent
 
 
 # ----------------------------------------------------------------------------- runtime field
@@ -163,6 +167,9 @@ class WindField:
             self.noise = np.zeros((n, NOISE_BLOCK, nx))
             self.noise_i = np.full(n, NOISE_BLOCK, dtype=np.int64)
             self._rngs: list = [None] * n
+            self._filter_new = np.empty(nx)
+        # a row's noise block is used up (or not drawn yet): draw before the next filter step
+        self._refill_due = True
         self._cache: dict = {}
         # the arguments of the wind kernel that never change, made once
         self._steady = np.asarray(self.config.steady_ned_mps, dtype=float)
@@ -207,8 +214,9 @@ class WindField:
             self._rngs[i] = rng
             self.tx[i] = lp @ rng.standard_normal(self.nx)  # stationary start
             self.noise_i[i] = NOISE_BLOCK
+            self._refill_due = True
 
-    def wind(self, height_agl_m: np.ndarray, out: np.ndarray, rows: slice = slice(None)) -> np.ndarray:
+    def wind(self, height_agl_m: np.ndarray, out: np.ndarray, rows: slice | None = None) -> np.ndarray:
         """Fill ``out`` (N, N_WIND) with the wind at the current time of each row (only the
         rows ``rows``, a slice, when given: a reset computes its own row)."""
         cfg = self.config
@@ -216,10 +224,13 @@ class WindField:
         has_turb = cfg.turbulence is not None
         tx = self.tx if has_turb else self._no_turb[0]
         c = self.c if has_turb else self._no_turb[1]
-        r = rows
-        _wind_rows(self.t[r], self.v_ref[r], self.heading[r], self.gusts[r], tx[r], c[r], self.part_x, self.part_z,
-                   self._steady, shear, cfg.shear_exponent, cfg.roughness_m,
-                   cfg.reference_height_m, cfg.penetration, np.asarray(height_agl_m, dtype=float)[r], has_turb, out[r])
+        h = np.asarray(height_agl_m, dtype=float)
+        t, v_ref, heading, gusts, rows_out = self.t, self.v_ref, self.heading, self.gusts, out
+        if rows is not None:  # the step passes every row: no slicing on its path
+            t, v_ref, heading, gusts, tx, c, h, rows_out = (t[rows], v_ref[rows], heading[rows], gusts[rows], tx[rows],
+                                                            c[rows], h[rows], out[rows])
+        _wind_rows(t, v_ref, heading, gusts, tx, c, self.part_x, self.part_z, self._steady, shear, cfg.shear_exponent,
+                   cfg.roughness_m, cfg.reference_height_m, cfg.penetration, h, has_turb, rows_out)
         return out
 
     def advance(self) -> None:
@@ -227,10 +238,11 @@ class WindField:
         self.t += self.dt
         if self.config.turbulence is None:
             return
-        for i in np.flatnonzero(self.noise_i >= NOISE_BLOCK):
-            self.noise[i] = self._rngs[i].standard_normal((NOISE_BLOCK, self.nx))
-            self.noise_i[i] = 0
-        _advance_rows(self.tx, self.ad, self.lq, self.noise, self.noise_i)
+        if self._refill_due:  # only after a reset or once a block of noise is used up
+            for i in np.flatnonzero(self.noise_i >= NOISE_BLOCK):
+                self.noise[i] = self._rngs[i].standard_normal((NOISE_BLOCK, self.nx))
+                self.noise_i[i] = 0
+        self._refill_due = _advance_rows(self.tx, self.ad, self.lq, self.noise, self.noise_i, self._filter_new)
 
 
 def make_field(config: WindConfig, n: int, dt: float, params: np.ndarray) -> WindField:
