@@ -7,7 +7,8 @@ the servos (``physics.actuators``, skipped when ideal) and RK4 substeps of the p
 globals ``observe``, ``reward`` and ``terminate`` are the task's functions, compiled serial
 (single env, no thread start-up per step) and parallel (vector env) from one source; without
 fastmath both give identical floating-point results. The serial kernel enters the template
-through ``_env_step_raw_rows``, which hands it views without reference counts. A new task therefore never edits this
+through ``_env_step_raw_rows``, which hands it views without reference counts. A new task
+therefore never edits this
 file or the physics.
 
 numba caches each binding under a name that carries a hash of the source of the task
