@@ -8,8 +8,7 @@ globals ``observe``, ``reward`` and ``terminate`` are the task's functions, comp
 (single env, no thread start-up per step) and parallel (vector env) from one source; without
 fastmath both give identical floating-point results. The serial kernel enters the template
 through ``_env_step_raw_rows``, which hands it views without reference counts. A new task
-therefore never edits this
-file or the physics.
+therefore never edits this file or the physics.
 
 numba caches each binding under a name that carries a hash of the source of the task
 functions' modules, so editing a task's reward (or a helper it calls) recompiles its kernel
