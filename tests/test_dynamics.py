@@ -166,3 +166,37 @@ def test_raw_view_writes_through_and_passes_other_layouts_unchanged():
     b = np.zeros((5, 6))[:, ::2]  # not C-contiguous
     assert fill(b, 1.0)
     assert b[:, 0].tolist() == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+def test_warm_started_inflow_and_outputs_only_evaluations(bo105):
+    # the integrator starts each RK4 stage's inflow solves from the previous stage's inflows
+    # and evaluates only the outputs at the end of a step: the same step as RK4 written out
+    # with cold-started full evaluations, to round-off, at hover and 120 kt under a doublet-sized
+    # control offset; and an outputs-only evaluation leaves dx alone and writes the outputs of
+    # the full one
+    from heligym.physics.integrator import N_WORK, WORK_WIDTH, step_into
+
+    for speed in (0.0, 120.0):
+        t = heligym.trim(bo105, speed_kt=speed)
+        x, u, wind, prm, dt = t.state.copy(), t.control_vector + np.array([0.01, -0.02, 0.01, 0.02]), t.wind, \
+            t.params, 0.02
+        ref = x.copy()
+        dx, aux = np.empty(cv.N_STATE), np.empty(cv.N_AUX)
+        for _ in range(50):
+            k = []
+            for c, xs in ((0.0, None), (0.5, 0), (0.5, 1), (1.0, 2)):
+                dxi = np.empty(cv.N_STATE)
+                derivative(ref if xs is None else ref + c * dt * k[xs], u, wind, prm, dxi, aux)
+                k.append(dxi)
+            ref = ref + dt / 6.0 * (k[0] + 2 * k[1] + 2 * k[2] + k[3])
+        derivative(ref, u, wind, prm, dx, aux)
+        out, aux_out, work = np.empty(cv.N_STATE), np.empty(cv.N_AUX), np.empty((N_WORK, WORK_WIDTH))
+        assert step_into(x, u, wind, prm, dt, 50, out, aux_out, work) == cv.STATUS_OK
+        scale = np.maximum(np.abs(ref), 1.0)
+        assert np.max(np.abs(out - ref) / scale) < 1e-13
+        assert np.max(np.abs(aux_out - aux) / np.maximum(np.abs(aux), 1.0)) < 1e-13
+        sentinel = np.full(cv.N_STATE, 7.0)
+        aux_only = np.empty(cv.N_AUX)
+        derivative(ref, u, wind, prm, sentinel, aux_only, False, True)
+        assert np.all(sentinel == 7.0)
+        assert np.array_equal(aux_only, aux)

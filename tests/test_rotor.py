@@ -266,3 +266,23 @@ def test_vortex_ring_root_brackets_the_residual_sign_change():
         kg = rng.uniform(0.75, 1.0)
         x = _axial_empirical_root(ct / kct, kct, muz, kg)
         assert r(x - 1e-13, ct / kct, kct, muz, kg) <= 0.0 <= r(x + 1e-13, ct / kct, kct, muz, kg)
+
+
+def test_inflow_warm_start_gives_the_cold_root():
+    # a start (``guess``) anywhere, in or out of the iterations' bracket, NaN included, gives the
+    # same root as the cold start to round-off, on every branch: Glauert/momentum, vortex ring
+    # (near-axial descent), their blend, upflow through the disc, negative thrust, ground effect
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    for _ in range(4000):
+        kct = rng.uniform(0.05, 0.5)
+        ct0 = rng.uniform(-0.05, 0.4)
+        mu = abs(rng.normal(0.0, 0.15)) * (rng.uniform() < 0.8)
+        muz = rng.normal(0.0, 0.05)
+        zr = rng.uniform(0.3, 5.0)
+        ge = float(rng.uniform() < 0.5)
+        cold = solve_inflow(ct0, kct, mu, muz, zr, ge)
+        for g in (cold * (1 + rng.normal(0, 1e-3)), cold + rng.normal(0, 0.02), -cold, 10.0, math.nan, cold):
+            warm = solve_inflow(ct0, kct, mu, muz, zr, ge, g)
+            worst = max(worst, abs(warm - cold) / max(abs(cold), 1e-3))
+    assert worst < 1e-12

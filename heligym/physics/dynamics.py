@@ -26,7 +26,7 @@ MAX_RATE_RADPS = 20.0
 
 
 @njit(cache=True, error_model="numpy")
-def derivative(x, u, wind, prm, dx, aux):
+def derivative(x, u, wind, prm, dx, aux, warm=False, outputs_only=False):
     """State derivative dx/dt (N_STATE,) of state ``x`` (N_STATE,) under controls ``u`` (4, rad).
 
     ``wind`` (N_WIND,): earth-frame air velocity (m/s) at the c.g., body-axis air angular
@@ -35,6 +35,12 @@ def derivative(x, u, wind, prm, dx, aux):
     the 12 rigid-body entries only (``N_RIGID``) is flown at constant rotor speed; so is every
     aircraft without a drive train, or with the option ``rotor_speed_dynamics`` off (the
     drive-train entries of ``dx`` are then 0).
+
+    ``warm``: ``aux`` holds the outputs of an evaluation at a nearby state (the integrator's
+    previous RK4 stage), and its two uniform inflows start the inflow solves (the same roots
+    to round-off, in fewer Newton steps). ``outputs_only``: only ``aux`` is wanted (the
+    outputs at the end of a step): ``dx`` is left as it is and the airframe's loads, which
+    enter no output, are skipped.
     """
     phi, theta, psi = x[cv.PHI], x[cv.THETA], x[cv.PSI]
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = cv.body_from_earth(phi, theta, psi)
@@ -104,6 +110,7 @@ def derivative(x, u, wind, prm, dx, aux):
     rotor = main_rotor_loads(
         uh, sr * vhb, wh, sr * ph, qa, u[cv.THETA0], u[cv.THETA1S], sr * u[cv.THETA1C], rho,
         hub_agl / prm[ip.MR_R], prm, om_aero, inflow_mode, l0_st, l1s_st, l1c_st,
+        aux[cv.A_LAMBDA0] if warm else math.nan,
     )
     # shaft axes back to body axes
     fx = rotor.x * cg - rotor.z * sg
@@ -130,7 +137,8 @@ def derivative(x, u, wind, prm, dx, aux):
     cc, sc = sr * prm[ip.TR_COS_CANT], prm[ip.TR_SIN_CANT]
     v_ax = vtb * cc - wtb * sc
     w_in = vtb * sr * sc + wtb * sr * cc
-    t_tr, p_tr, lam_tr = tail_rotor_loads(v_ax, utb, w_in, sr * u[cv.THETA0T], rho, prm, om_aero / om0)
+    t_tr, p_tr, lam_tr = tail_rotor_loads(v_ax, utb, w_in, sr * u[cv.THETA0T], rho, prm, om_aero / om0,
+                                          aux[cv.A_LAMBDA0_TR] if warm else math.nan)
     wc = prm[ip.W_TAIL_ROTOR]
     fty = wc * t_tr * cc
     ftz = -wc * t_tr * sc
@@ -155,34 +163,35 @@ def derivative(x, u, wind, prm, dx, aux):
         ml -= sr * dn * sg
         mn += sr * dn * cg
 
-    vi = rotor.lambda0 * om_aero * prm[ip.MR_R]
-    wkx, wky, wkz = -uhb - vi * sg, -vhb, -whb + vi * cg
-    rr = prm[ip.MR_R]
-    k = 0.0
-    if prm[ip.FUS_KDW] != 0.0:  # off on the bundled aircraft: skip the geometry on the hot path
-        k = prm[ip.FUS_KDW] * wake_immersion(-hx, -hy, -hz, wkx, wky, wkz, vi, sg, cg, rr) * vi
-    f = fuselage_loads(ua + k * sg, va, wa - k * cg, rho, prm)
-    wc = prm[ip.W_FUSELAGE]
-    fx += wc * f[0]
-    fy += wc * f[1]
-    fz += wc * f[2]
-    ml += wc * f[3]
-    mm += wc * f[4]
-    mn += wc * f[5]
-    xt, zt = prm[ip.HT_X], prm[ip.HT_Z]
-    k = prm[ip.HT_KDW] * wake_immersion(xt - hx, -hy, zt - hz, wkx, wky, wkz, vi, sg, cg, rr) * vi
-    f = tailplane_loads(ua - emp_du + k * sg, va - emp_dv, wa - emp_dw - k * cg, pa, qa, ra, rho, prm)
-    wc = prm[ip.W_TAILPLANE]
-    fz += wc * f[2]
-    mm += wc * f[4]
-    xf, zf = prm[ip.VF_X], prm[ip.VF_Z]
-    # the fin sits in the same developed wake as the tailplane: it takes the tailplane's factor
-    k = prm[ip.HT_KDW] * wake_immersion(xf - hx, -hy, zf - hz, wkx, wky, wkz, vi, sg, cg, rr) * vi
-    f = fin_loads(ua - emp_du + k * sg, va - emp_dv, wa - emp_dw - k * cg, pa, qa, ra, rho, prm)
-    wc = prm[ip.W_FIN]
-    fy += wc * f[1]
-    ml += wc * f[3]
-    mn += wc * f[5]
+    if not outputs_only:  # the airframe's loads enter no output
+        vi = rotor.lambda0 * om_aero * prm[ip.MR_R]
+        wkx, wky, wkz = -uhb - vi * sg, -vhb, -whb + vi * cg
+        rr = prm[ip.MR_R]
+        k = 0.0
+        if prm[ip.FUS_KDW] != 0.0:  # off on the bundled aircraft: skip the geometry on the hot path
+            k = prm[ip.FUS_KDW] * wake_immersion(-hx, -hy, -hz, wkx, wky, wkz, vi, sg, cg, rr) * vi
+        f = fuselage_loads(ua + k * sg, va, wa - k * cg, rho, prm)
+        wc = prm[ip.W_FUSELAGE]
+        fx += wc * f[0]
+        fy += wc * f[1]
+        fz += wc * f[2]
+        ml += wc * f[3]
+        mm += wc * f[4]
+        mn += wc * f[5]
+        xt, zt = prm[ip.HT_X], prm[ip.HT_Z]
+        k = prm[ip.HT_KDW] * wake_immersion(xt - hx, -hy, zt - hz, wkx, wky, wkz, vi, sg, cg, rr) * vi
+        f = tailplane_loads(ua - emp_du + k * sg, va - emp_dv, wa - emp_dw - k * cg, pa, qa, ra, rho, prm)
+        wc = prm[ip.W_TAILPLANE]
+        fz += wc * f[2]
+        mm += wc * f[4]
+        xf, zf = prm[ip.VF_X], prm[ip.VF_Z]
+        # the fin sits in the same developed wake as the tailplane: it takes the tailplane's factor
+        k = prm[ip.HT_KDW] * wake_immersion(xf - hx, -hy, zf - hz, wkx, wky, wkz, vi, sg, cg, rr) * vi
+        f = fin_loads(ua - emp_du + k * sg, va - emp_dv, wa - emp_dw - k * cg, pa, qa, ra, rho, prm)
+        wc = prm[ip.W_FIN]
+        fy += wc * f[1]
+        ml += wc * f[3]
+        mn += wc * f[5]
 
     # ---- landing gear on the ground (physics.landing_gear)
     gear_total = 0.0
@@ -198,42 +207,43 @@ def derivative(x, u, wind, prm, dx, aux):
         mm += wb * gm
         mn += wb * gn
 
-    # ---- rigid body, body axes (Padfield 2007 eq. 3.1-3.3)
-    m = prm[ip.MASS]
-    g = prm[ip.GRAVITY]
-    wb = prm[ip.W_BODY]  # rigid-body terms: inertial, gravity, kinematics
-    uu, vv, ww = x[cv.U], x[cv.V], x[cv.W]
-    inv_m = 1.0 / m
-    dx[cv.U] = wb * (-(ww * q - vv * r) - g * sth) + fx * inv_m
-    dx[cv.V] = wb * (-(uu * r - ww * p) + g * cth * sph) + fy * inv_m
-    dx[cv.W] = wb * (-(vv * p - uu * q) + g * cth * cph) + fz * inv_m
-    ixx, iyy, izz, ixz = prm[ip.IXX], prm[ip.IYY], prm[ip.IZZ], prm[ip.IXZ]
-    # I_xx pdot - I_xz rdot = (I_yy - I_zz) q r + I_xz p q + L
-    # I_zz rdot - I_xz pdot = (I_xx - I_yy) p q - I_xz q r + N
-    rhs_l = wb * ((iyy - izz) * q * r + ixz * p * q) + ml
-    rhs_n = wb * ((ixx - iyy) * p * q - ixz * q * r) + mn
-    inv_det = 1.0 / (ixx * izz - ixz * ixz)
-    dx[cv.P] = (izz * rhs_l + ixz * rhs_n) * inv_det
-    dx[cv.Q] = (wb * ((izz - ixx) * r * p + ixz * (r * r - p * p)) + mm) / iyy
-    dx[cv.R] = (ixz * rhs_l + ixx * rhs_n) * inv_det
-    # Euler kinematics, 3-2-1 (Padfield 2007 eq. 3.6)
-    inv_cth = 1.0 / cth
-    qr = q * sph + r * cph
-    dx[cv.PHI] = wb * (p + qr * (sth * inv_cth))
-    dx[cv.THETA] = wb * (q * cph - r * sph)
-    dx[cv.PSI] = wb * qr * inv_cth
-    # NED position: v_earth = C_be^T v_body
-    dx[cv.XN] = wb * (c00 * uu + c10 * vv + c20 * ww)
-    dx[cv.YE] = wb * (c01 * uu + c11 * vv + c21 * ww)
-    dx[cv.ZD] = wb * (c02 * uu + c12 * vv + c22 * ww)
-    if x.shape[0] > cv.GOV:
-        dx[cv.OMEGA] = d_omega
-        dx[cv.Q_ENGINE] = d_qe
-        dx[cv.GOV] = d_gov
-    if x.shape[0] > cv.LAM1C:
-        dx[cv.LAM0] = rotor.dlambda0
-        dx[cv.LAM1S] = rotor.dlambda1s
-        dx[cv.LAM1C] = rotor.dlambda1c
+    if not outputs_only:
+        # ---- rigid body, body axes (Padfield 2007 eq. 3.1-3.3)
+        m = prm[ip.MASS]
+        g = prm[ip.GRAVITY]
+        wb = prm[ip.W_BODY]  # rigid-body terms: inertial, gravity, kinematics
+        uu, vv, ww = x[cv.U], x[cv.V], x[cv.W]
+        inv_m = 1.0 / m
+        dx[cv.U] = wb * (-(ww * q - vv * r) - g * sth) + fx * inv_m
+        dx[cv.V] = wb * (-(uu * r - ww * p) + g * cth * sph) + fy * inv_m
+        dx[cv.W] = wb * (-(vv * p - uu * q) + g * cth * cph) + fz * inv_m
+        ixx, iyy, izz, ixz = prm[ip.IXX], prm[ip.IYY], prm[ip.IZZ], prm[ip.IXZ]
+        # I_xx pdot - I_xz rdot = (I_yy - I_zz) q r + I_xz p q + L
+        # I_zz rdot - I_xz pdot = (I_xx - I_yy) p q - I_xz q r + N
+        rhs_l = wb * ((iyy - izz) * q * r + ixz * p * q) + ml
+        rhs_n = wb * ((ixx - iyy) * p * q - ixz * q * r) + mn
+        inv_det = 1.0 / (ixx * izz - ixz * ixz)
+        dx[cv.P] = (izz * rhs_l + ixz * rhs_n) * inv_det
+        dx[cv.Q] = (wb * ((izz - ixx) * r * p + ixz * (r * r - p * p)) + mm) / iyy
+        dx[cv.R] = (ixz * rhs_l + ixx * rhs_n) * inv_det
+        # Euler kinematics, 3-2-1 (Padfield 2007 eq. 3.6)
+        inv_cth = 1.0 / cth
+        qr = q * sph + r * cph
+        dx[cv.PHI] = wb * (p + qr * (sth * inv_cth))
+        dx[cv.THETA] = wb * (q * cph - r * sph)
+        dx[cv.PSI] = wb * qr * inv_cth
+        # NED position: v_earth = C_be^T v_body
+        dx[cv.XN] = wb * (c00 * uu + c10 * vv + c20 * ww)
+        dx[cv.YE] = wb * (c01 * uu + c11 * vv + c21 * ww)
+        dx[cv.ZD] = wb * (c02 * uu + c12 * vv + c22 * ww)
+        if x.shape[0] > cv.GOV:
+            dx[cv.OMEGA] = d_omega
+            dx[cv.Q_ENGINE] = d_qe
+            dx[cv.GOV] = d_gov
+        if x.shape[0] > cv.LAM1C:
+            dx[cv.LAM0] = rotor.dlambda0
+            dx[cv.LAM1S] = rotor.dlambda1s
+            dx[cv.LAM1C] = rotor.dlambda1c
 
     ploss = prm[ip.TRANS_LOSS]
     aux[cv.A_THRUST] = rotor.thrust

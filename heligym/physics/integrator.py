@@ -81,27 +81,32 @@ def step_into(x, u, wind, prm, dt, n_sub, x_out, aux, work) -> int:
         aux = work[5, : cv.N_AUX]
     for i in range(n):
         x_out[i] = x[i]
-    for _ in range(n_sub):
-        derivative(x_out, u, wind, prm, k1, aux)
+    # Every evaluation after this call's first starts its inflow solves from the previous
+    # one's inflows (``derivative(..., warm=True)``, in ``aux``, which this call has written by
+    # then); the first starts cold, so the step depends on its inputs only.
+    for s in range(n_sub):
+        derivative(x_out, u, wind, prm, k1, aux, s > 0)
         for i in range(n):
             xt[i] = x_out[i] + 0.5 * dt * k1[i]
-        derivative(xt, u, wind, prm, k2, aux)
+        derivative(xt, u, wind, prm, k2, aux, True)
         for i in range(n):
             xt[i] = x_out[i] + 0.5 * dt * k2[i]
-        derivative(xt, u, wind, prm, k3, aux)
+        derivative(xt, u, wind, prm, k3, aux, True)
         for i in range(n):
             xt[i] = x_out[i] + dt * k3[i]
-        derivative(xt, u, wind, prm, k4, aux)
+        derivative(xt, u, wind, prm, k4, aux, True)
         for i in range(n):
             xt[i] = x_out[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         status = check_state(xt)
         if status != cv.STATUS_OK:
-            derivative(x_out, u, wind, prm, k1, aux)
+            # the outputs at the last good state (the inflows of a diverging stage are no
+            # start for them: cold)
+            derivative(x_out, u, wind, prm, k1, aux, False, True)
             return status
         for i in range(n):
             x_out[i] = xt[i]
-    if want_aux:
-        derivative(x_out, u, wind, prm, k1, aux)
+    if want_aux:  # the outputs at the new state; dx is not needed
+        derivative(x_out, u, wind, prm, k1, aux, n_sub > 0, True)
     return cv.STATUS_OK
 
 

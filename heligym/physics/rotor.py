@@ -72,7 +72,7 @@ def _glauert_f(x: float, ct0: float, kct: float, mu: float, muz: float, kg: floa
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float) -> float:
+def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float, guess: float = math.nan) -> float:
     """Momentum inflow x >= 0 with 2 x sqrt(mu^2 + (x - muz)^2) = CT(kg x); returns kg x.
 
     CT(lambda0) = kct (ct0 - (lambda0 - muz)/2) is the blade-element thrust (linear in the
@@ -81,7 +81,9 @@ def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float) -> f
     2007 sec. 3.2.1 uses Newton on the same equation); requires CT(0) >= 0. Above
     x = max(0, muz) the residual is convex and increasing, so when it is <= 0 there the root in
     [max(0, muz), inf) is unique (the normal working state); otherwise the root lies in
-    (0, muz) (flow up through the disc) and Newton starts from its upper end.
+    (0, muz) (flow up through the disc) and Newton starts from its upper end. ``guess`` (an
+    x near the root, e.g. the last RK4 stage's) replaces the start where it lies inside the
+    bracket: Newton then needs 1-2 steps; the root is the same to round-off.
     """
     lo = max(0.0, muz)
     f_lo = _glauert_f(lo, ct0, kct, mu, muz, kg)
@@ -92,15 +94,18 @@ def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float) -> f
         # with inflow, 2 d^2 = CT(lo) - b d, b = kg kct / 2, then one fixed-point step with
         # the edgewise speed, d = CT(lo) / (2 sqrt(mu^2 + d_h^2) + b): within a few per cent of
         # the root at any mu, so Newton needs about 3 steps instead of 5-6
-        b = 0.5 * kg * kct
-        dh = 0.25 * (math.sqrt(b * b + 8.0 * ct_lo) - b)
-        x = lo + ct_lo / (2.0 * math.sqrt(mu * mu + dh * dh) + b) + 1e-12
-        if not x < hi:
-            x = hi
+        if lo < guess < hi:
+            x = guess
+        else:
+            b = 0.5 * kg * kct
+            dh = 0.25 * (math.sqrt(b * b + 8.0 * ct_lo) - b)
+            x = lo + ct_lo / (2.0 * math.sqrt(mu * mu + dh * dh) + b) + 1e-12
+            if not x < hi:
+                x = hi
     else:
         hi = lo
         lo = 0.0
-        x = hi
+        x = guess if lo < guess < hi else hi
     for _ in range(100):
         d = x - muz
         s = math.sqrt(mu * mu + d * d)
@@ -168,7 +173,7 @@ def _empirical_ratio_slope(x: float):
 
 
 @njit(cache=True, error_model="numpy")
-def _axial_empirical_root(ct0: float, kct: float, muz: float, kg: float) -> float:
+def _axial_empirical_root(ct0: float, kct: float, muz: float, kg: float, guess: float = math.nan) -> float:
     """lambda0 with lambda0 = kg lambda_h f(-muz/lambda_h), lambda_h = sqrt(CT(lambda0)/2).
 
     The right side increases with the thrust (f - x f' > 0 on every branch), and CT decreases
@@ -176,7 +181,8 @@ def _axial_empirical_root(ct0: float, kct: float, muz: float, kg: float) -> floa
     r' = 1 + kg kct (f - y f') / (8 lambda_h) >= 1 (y = -muz/lambda_h), and the root unique.
     Safeguarded Newton on [0, lambda_max), CT(lambda_max) = 0, started at the hover root of
     the same thrust law (the exact root as muz -> 0, a few per cent off in slow descent):
-    about 3 steps where a bracketing secant took 7. Requires muz > 0, CT(0) > 0.
+    about 3 steps where a bracketing secant took 7; from ``guess`` instead where it lies in
+    the bracket (as in ``_glauert_root``). Requires muz > 0, CT(0) > 0.
     """
     lo, hi = 0.0, 2.0 * ct0 + muz  # CT(hi) = 0
     ct_lo = kct * (ct0 + 0.5 * muz)
@@ -184,8 +190,11 @@ def _axial_empirical_root(ct0: float, kct: float, muz: float, kg: float) -> floa
     # lambda_h falls with lambda0
     hi = min(hi, 2.1 * kg * math.sqrt(0.5 * ct_lo))
     # hover root of 2 x^2 = kg^2 CT(x) (momentum theory at muz = 0 with the thrust's fall), x < hi
-    b = 0.25 * kg * kg * kct
-    x = min(0.5 * (math.sqrt(b * b + 2.0 * kg * kg * ct_lo) - b), hi)
+    if lo < guess < hi:
+        x = guess
+    else:
+        b = 0.25 * kg * kg * kct
+        x = min(0.5 * (math.sqrt(b * b + 2.0 * kg * kg * ct_lo) - b), hi)
     last = hi - lo  # the step before the last one: Newton must at least halve it
     prev = last
     for _ in range(100):
@@ -237,7 +246,8 @@ def ground_effect_factor(ct0: float, kct: float, mu: float, muz: float, height_o
 
 @njit(cache=True, error_model="numpy")
 def solve_inflow(
-    ct0: float, kct: float, mu: float, muz: float, height_over_r: float, ground_effect: float
+    ct0: float, kct: float, mu: float, muz: float, height_over_r: float, ground_effect: float,
+    guess: float = math.nan,
 ) -> float:
     """Uniform induced inflow ratio lambda0 (positive down) for any flight state.
 
@@ -258,6 +268,9 @@ def solve_inflow(
        piece is continuous and single-valued, so the inflow never jumps; edgewise speed is
        neglected inside the near-axial cone.
     Negative thrust is handled by the symmetry lambda0(-CT, -muz) = -lambda0(CT, muz).
+    ``guess`` (optional): a lambda0 near the root (the previous RK4 stage's), the iterations'
+    start where it is inside their bracket; the result is the same root to round-off (NaN or
+    outside the bracket: the cold start).
     """
     sign = 1.0
     if kct * (ct0 + 0.5 * muz) < 0.0:  # CT at lambda0 = 0 negative: mirror the problem
@@ -270,11 +283,13 @@ def solve_inflow(
         # t = 0 at mu = muz/(2 sqrt 2) (fold limit), 1 at mu = muz/sqrt 2
         t = min(max((mu * 2.0 * math.sqrt(2.0) / muz - 1.0), 0.0), 1.0)
         w = 1.0 - t * t * (3.0 - 2.0 * t)
+    # the guess as the roots' unknowns (a blend of the two roots is neither: cold starts)
+    g = sign * guess
     lam = 0.0
     if w < 1.0:
-        lam = _glauert_root(ct0, kct, mu, muz, kg)
+        lam = _glauert_root(ct0, kct, mu, muz, kg, g / kg if w == 0.0 else math.nan)
     if w > 0.0:
-        lam = (1.0 - w) * lam + w * _axial_empirical_root(ct0, kct, muz, kg)
+        lam = (1.0 - w) * lam + w * _axial_empirical_root(ct0, kct, muz, kg, g if w == 1.0 else math.nan)
     return sign * lam
 
 
@@ -439,6 +454,7 @@ def main_rotor_loads(
     lam0_state: float = 0.0,
     lam1s_state: float = 0.0,
     lam1c_state: float = 0.0,
+    lam0_guess: float = math.nan,
 ):
     """Main rotor loads in hub (shaft) axes, quasi-steady flapping.
 
@@ -458,6 +474,7 @@ def main_rotor_loads(
     lam1c_state`` (hub axes of the rotor's own frame: lambda1s > 0 is more inflow on the
     advancing side, lambda1c > 0 more at the rear), whose rates come from ``pitt_peters_rates``
     (1: about the quasi-steady inflow, 2: Pitt & Peters' equation as published).
+    ``lam0_guess``: a start for the quasi-steady inflow solve (``solve_inflow``'s ``guess``).
     """
     rr = prm[ip.MR_R]
     om = prm[ip.MR_OMEGA] if omega <= 0.0 else omega
@@ -494,7 +511,7 @@ def main_rotor_loads(
     kct = 0.5 * sigma * a0
     # CT/(sigma a/2) with zero total inflow; CT is linear in lam = lambda0 - muz
     ct0 = thrust_coefficient(mu, 0.0, 0.0, theta0, twist, th1s_w, pb)
-    lam0 = solve_inflow(ct0, kct, mu, muz, height_over_r, prm[ip.GROUND_EFFECT])
+    lam0 = solve_inflow(ct0, kct, mu, muz, height_over_r, prm[ip.GROUND_EFFECT], lam0_guess)
     lam = lam0 - muz
     lam1c = lam0 * skew_inflow_gain(mu, lam)
     lam1s = 0.0
@@ -573,7 +590,7 @@ def main_rotor_loads(
 
 @njit(cache=True, error_model="numpy", inline="always")
 def tail_rotor_loads(u_ax: float, v_inplane: float, w_inplane: float, theta0t: float, rho: float, prm,
-                     speed_ratio: float = 1.0):
+                     speed_ratio: float = 1.0, lam0_guess: float = math.nan):
     """Tail rotor thrust (N, along its thrust axis), shaft power (W), lambda0.
 
     ``u_ax``: air-relative hub velocity along the thrust axis (m/s); ``v_inplane, w_inplane``:
@@ -581,7 +598,7 @@ def tail_rotor_loads(u_ax: float, v_inplane: float, w_inplane: float, theta0t: f
     to the main rotor). Same blade element and inflow model as the main rotor with no
     flapping except the delta-3 coupling on the coning (Padfield 2007 sec. 3.2.2):
     theta_eff = theta0T - tan(delta3) beta0T. Fin blockage multiplies the thrust (Padfield
-    2007 eq. 3.108, blockage factor).
+    2007 eq. 3.108, blockage factor). ``lam0_guess``: a start for the inflow solve.
     """
     rr = prm[ip.TR_R]
     om = prm[ip.TR_OMEGA] * speed_ratio
@@ -608,7 +625,7 @@ def tail_rotor_loads(u_ax: float, v_inplane: float, w_inplane: float, theta0t: f
     slope = 0.5 - th_b * c_th
     kct_e = kct * 2.0 * slope
     ct0_e = ct0 / (2.0 * slope)
-    lam0 = solve_inflow(ct0_e, kct_e, mu, muz, 1e3, 0.0)
+    lam0 = solve_inflow(ct0_e, kct_e, mu, muz, 1e3, 0.0, lam0_guess)
     lam = lam0 - muz
     ct = kct_e * (ct0_e - 0.5 * lam)
     area = math.pi * rr * rr
