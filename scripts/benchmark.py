@@ -302,6 +302,18 @@ def ppo_rows(quick: bool, extra_env_kwargs: dict | None = None, label: str = "")
     ]
 
 
+def _interleaved_rates(envs: dict, n: int, blocks: int = 5) -> dict:
+    """Best block rate of each env (``_env_rate``), the envs' blocks taken in turn: the
+    machine's speed drifts by tens of per cent within minutes, and a ratio of two rates
+    measured minutes apart moves with it; the best block of each, taken side by side, is
+    the rate each reaches on the same machine state."""
+    rates = {k: 0.0 for k in envs}
+    for _ in range(blocks):
+        for k, env in envs.items():
+            rates[k] = max(rates[k], _env_rate(env, n // blocks))
+    return rates
+
+
 def env_rows(quick: bool) -> list:
     """Env-level rates: heligym single env, CartPole-v1 as a yardstick, the native vector env."""
     import gymnasium as gym
@@ -309,9 +321,10 @@ def env_rows(quick: bool) -> list:
     out = []
     n = 5000 if quick else 20000
     hover = gym.make("heligym/Hover-v0")
+    cartpole = gym.make("CartPole-v1")
     _env_rate(hover, 200)
-    r_heli = _env_rate(hover, n)
-    r_cart = _env_rate(gym.make("CartPole-v1"), n)
+    rates = _interleaved_rates({"hover": hover, "cartpole": cartpole}, 2 * n, 10)
+    r_heli, r_cart = rates["hover"], rates["cartpole"]
     gust = gym.make("heligym/GustRejection-v0")
     _env_rate(gust, 200)
     r_gust = _env_rate(gust, n)
@@ -357,22 +370,31 @@ def env_rows(quick: bool) -> list:
     cases.append(("heligym/GustRejection-v0", 1024 if quick else 4096, {}))
     # the issue-13 vector case with the controller-realism states on (servos, Pitt-Peters)
     cases.append(("heligym/Hover-v0", 1024 if quick else 4096, {"actuators": servos, "inflow": "pitt-peters"}))
+    vector = []
+    r_cart_best = r_cart
     for env_id, nb, kw in cases:
         venv = gym.make_vec(env_id, num_envs=nb, vectorization_mode="vector_entry_point", **kw)
         venv.reset(seed=0)
         rng = np.random.default_rng(0)
         acts = rng.uniform(-1, 1, (8, nb, 4)).astype(np.float32)
         venv.step(acts[0])
+        # blocks of vector steps in turn with blocks of CartPole, the best of each (as for the
+        # single env); every vector ratio takes CartPole's best block of the whole run
         reps = max(5, 40000 // nb)
-        t = time.perf_counter()
-        for k in range(reps):
-            venv.step(acts[k % 8])
-        rate = nb * reps / (time.perf_counter() - t)
-        name = env_id.split("/")[1] + (" + servos + Pitt-Peters" if kw else "")
+        rate = 0.0
+        for _ in range(3):
+            t = time.perf_counter()
+            for k in range(reps):
+                venv.step(acts[k % 8])
+            rate = max(rate, nb * reps / (time.perf_counter() - t))
+            r_cart_best = max(r_cart_best, _env_rate(cartpole, n // 5))
+        vector.append((env_id.split("/")[1] + (" + servos + Pitt-Peters" if kw else ""), nb, rate,
+                       r_gust if "Gust" in env_id else r_heli))
+    out.append(("gym.make('CartPole-v1'), best block of the run", 1e6 / r_cart_best, "us/step", r_cart_best))
+    for name, nb, rate, base in vector:
         out.append((f"vector {name} N = {nb}, random actions", 1e6 * nb / rate, "us/step", rate))
-        base = r_gust if "Gust" in env_id else r_heli
         out.append((f"  ratio vector N = {nb} / single env", rate / base, "", rate / base))
-        out.append((f"  ratio vector N = {nb} / CartPole single env", rate / r_cart, "", rate / r_cart))
+        out.append((f"  ratio vector N = {nb} / CartPole single env", rate / r_cart_best, "", rate / r_cart_best))
     return out
 
 

@@ -282,7 +282,10 @@ class SimCore:
                 return bad
         self._parity ^= 1
         self.x, self.x_next = self.x_next, self.x
-        self.steps += 1
+        if self.n == 1:  # an element add: 0.13 us against 0.8 us for the in-place array add
+            self.steps[0] += 1
+        else:
+            self.steps += 1
         if self.field is not None:
             self.field.advance()
         return -1
@@ -350,16 +353,17 @@ def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
         if task.info is not None:
             info.update(task.info(core.task[row:row + 1], True))
         return info
-    x, aux = core.x, core.aux
-    info = {"state": {k: x[:, j].copy() for k, j in zip(STATE_INFO_NAMES, _STATE_INFO_INDEX)}}
-    info["state"].update({k: aux[:, j].copy() for j, k in enumerate(OUTPUT_INFO_NAMES)})
-    info["wind"] = {k: core.wind[:, j].copy() for k, j in WIND_INFO}
-    info["target"] = {k: core.task[:, j].copy() for k, j in task.target_fields}
+    # each entry a row of one fresh (entries, N) copy per array: one gather instead of a
+    # strided column copy per entry (4096 rows: 320 -> 100 us)
+    info = {"state": dict(zip(_STATE_AND_OUTPUT_NAMES,
+                              chain(core.x[:, _STATE_INFO_INDEX].T.copy(), core.aux.T.copy())))}
+    info["wind"] = dict(zip(_WIND_NAMES, core.wind[:, _WIND_INDEX].T.copy()))
+    info["target"] = dict(zip(core.target_names, core.task[:, core.target_index].T.copy()))
     info["time_s"] = core.steps / core.cfg.control_hz
     if reset:
         info["trim_action"] = core.trim_actions.copy()
     else:
-        info["reward_terms"] = {k: core.terms[:, j].copy() for j, k in enumerate(task.reward_terms)}
+        info["reward_terms"] = dict(zip(task.reward_terms, core.terms.T.copy()))
         info["termination_reason"] = core.reason(core.code)
     if task.info is not None:
         info.update(task.info(core.task, False))
