@@ -3,6 +3,10 @@
 SB3 resets a finished sub-env in the same step and expects the final observation in
 ``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]`` for time limits;
 the adapter runs the native env with ``autoreset_mode="SameStep"`` and translates its info.
+The ``infos`` list and its dicts are made once and reused step after step (only the rows that
+ended fill theirs, and are emptied at the next step): a step allocates no Python object per
+row. Copy an ``infos`` entry to keep it past the next step (stable-baselines3's own wrappers
+copy before they add keys).
 """
 
 from __future__ import annotations
@@ -27,6 +31,8 @@ class HeligymSB3VecEnv(VecEnv):
         super().__init__(num_envs, base.single_observation_space, base.single_action_space)
         self._seed = seed
         self._actions: np.ndarray | None = None
+        self._infos: list[dict] = [{} for _ in range(num_envs)]
+        self._filled = np.zeros(0, np.int64)  # the rows whose info dict holds entries
 
     def reset(self) -> np.ndarray:
         obs, _ = self.venv.reset(seed=self._seed)
@@ -39,14 +45,18 @@ class HeligymSB3VecEnv(VecEnv):
     def step_wait(self):
         obs, rew, term, trunc, info = self.venv.step(self._actions)
         dones = term | trunc
-        infos: list[dict] = [{} for _ in range(self.num_envs)]
+        infos = self._infos
+        for i in self._filled:
+            infos[i].clear()
+        ended = np.flatnonzero(dones)
         reasons = info["termination_reason"]
         if "final_obs" in info:
             final = info["final_obs"]
-            for i in np.flatnonzero(dones):
+            for i in ended:
                 infos[i]["terminal_observation"] = final[i]
                 infos[i]["TimeLimit.truncated"] = bool(trunc[i] and not term[i])
                 infos[i]["termination_reason"] = reasons[i]
+        self._filled = ended
         return obs, rew.astype(np.float32), dones, infos
 
     def seed(self, seed: int | None = None):

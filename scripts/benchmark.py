@@ -370,6 +370,7 @@ def env_rows(quick: bool) -> list:
     cases.append(("heligym/GustRejection-v0", 1024 if quick else 4096, {}))
     # the issue-13 vector case with the controller-realism states on (servos, Pitt-Peters)
     cases.append(("heligym/Hover-v0", 1024 if quick else 4096, {"actuators": servos, "inflow": "pitt-peters"}))
+    cases.append(("heligym/Hover-v0", 1024 if quick else 4096, {"sensors": "imu-gps"}))
     vector = []
     r_cart_best = r_cart
     for env_id, nb, kw in cases:
@@ -388,7 +389,8 @@ def env_rows(quick: bool) -> list:
                 venv.step(acts[k % 8])
             rate = max(rate, nb * reps / (time.perf_counter() - t))
             r_cart_best = max(r_cart_best, _env_rate(cartpole, n // 5))
-        vector.append((env_id.split("/")[1] + (" + servos + Pitt-Peters" if kw else ""), nb, rate,
+        label = " + servos + Pitt-Peters" if "actuators" in kw else " + imu-gps sensors" if "sensors" in kw else ""
+        vector.append((env_id.split("/")[1] + label, nb, rate,
                        r_gust if "Gust" in env_id else r_heli))
     out.append(("gym.make('CartPole-v1'), best block of the run", 1e6 / r_cart_best, "us/step", r_cart_best))
     for name, nb, rate, base in vector:

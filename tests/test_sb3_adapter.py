@@ -35,6 +35,9 @@ def test_adapter_same_step_reset_and_terminal_observation():
             seen_done = True
             assert infos[i]["terminal_observation"].shape == (23,)
             assert "TimeLimit.truncated" in infos[i]
+        # the reused dicts: a row that did not end this step holds nothing (no stale final
+        # observation from an earlier step for SB3 to bootstrap from)
+        assert len(infos) == 8 and all(not infos[i] for i in np.flatnonzero(~dones))
     assert seen_done
 
 

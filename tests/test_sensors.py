@@ -408,3 +408,41 @@ def test_sensors_keyword_ideal_is_the_exact_env():
         assert np.array_equal(a.step(act)[0], b.step(act)[0])
     with pytest.raises(ValueError, match="imu_gps"):
         HeliEnv(sensors="imu_gps", **KW)
+
+
+@pytest.mark.parametrize("block_steps", [1, 3, 32])
+def test_sensor_rows_equal_single_streams_across_block_refills(block_steps):
+    """``SensorRows`` (the vector envs' batched sensing: normals drawn ahead in blocks of
+    ``block_steps`` steps per row) against one ``SensorStream`` per row: the same sensed
+    observations and biases bit for bit over 200 steps of "degraded" (noise, bias walk,
+    quantization, latency, hold), with autoresets and a reseed at random steps, also
+    sensing a subset of rows as the SameStep final observation does."""
+    from heligym.envs.sensors import SensorRows, SensorStream
+
+    n, steps = 4, 200
+    low, high = -np.full(len(OBS_NAMES), 5.0), np.full(len(OBS_NAMES), 5.0)
+    rows = SensorRows(SensorModel("degraded", OBS_NAMES, HZ, low, high), n, block_steps=block_steps)
+    singles = [SensorStream(SensorModel("degraded", OBS_NAMES, HZ, low, high)) for _ in range(n)]
+    for i, s in enumerate(singles):
+        s.start(10 + i)
+        rows.start(i, 10 + i)
+    rng = np.random.default_rng(5)
+    for k in range(steps):
+        obs = rng.uniform(-1, 1, (n, len(OBS_NAMES))).astype(np.float32)
+        if k % 7 == 3:  # a subset of rows, as the SameStep final observation
+            sub = np.array([1, 3])
+            got = rows.apply(obs[sub], sub)
+            for r, i in enumerate(sub):
+                assert np.array_equal(got[r], singles[i].apply(obs[i]))
+            obs = rng.uniform(-1, 1, (n, len(OBS_NAMES))).astype(np.float32)
+        got = rows.apply(obs)
+        for i, s in enumerate(singles):
+            assert np.array_equal(got[i], s.apply(obs[i]))
+            assert all(rows.info()["bias"][name][i] == b for name, b in s.info()["bias"].items())
+        for i in np.flatnonzero(rng.uniform(size=n) < 0.05):
+            if rng.uniform() < 0.3:
+                singles[i].start(100 + k)
+                rows.start(int(i), 100 + k)
+            else:
+                singles[i].restart()
+                rows.restart(int(i))

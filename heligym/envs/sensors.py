@@ -376,6 +376,10 @@ class SensorModel:
         self._last_bias = self._bias.copy()
         self._buf = np.zeros((self._depth, n))
         self._k = 0
+        self._err = np.zeros(len(sensed))
+        self._no_draws = np.zeros(0)
+        self.low = np.ascontiguousarray(self.low)
+        self.high = np.ascontiguousarray(self.high)
 
     def reset(self, rng: np.random.Generator) -> None:
         """Start an episode: the turn-on biases (one draw of the sensed quantities) and an empty delay line."""
@@ -393,20 +397,17 @@ class SensorModel:
             raise RuntimeError("SensorModel.apply called before reset(rng)")
         x = np.array(obs_true, dtype=np.float64)
         m = self._sigma.size
-        if m:
-            z = self._rng.standard_normal((2, m))
-            err = self._bias + self._sigma * z[0]
-            _sense_step(x, err, self._idx, self._scale, self._res, self._res_safe, self.low, self.high,
-                        self._pair_s, self._pair_c, self._quantize)
-            self._last_bias = self._bias
-            self._bias = self._bias + self._walk * z[1]
-        k = self._k
-        self._k = k + 1
-        if self._timed:
-            out = np.empty_like(x)
-            _delay_line(self._buf, x, k, self.latency_steps, self.hold_steps, out)
-            x = out
-        return x.astype(np.asarray(obs_true).dtype)
+        # this step's draws: the white noise, then the bias walk (m each, in this order)
+        z = self._rng.standard_normal(2 * m) if m else self._no_draws
+        out = np.empty_like(x)
+        _sense_row(x, z, self._bias, self._last_bias, self._k, self._buf, self._err, *self.constants(), out)
+        self._k += 1
+        return out.astype(np.asarray(obs_true).dtype)
+
+    def constants(self) -> tuple:
+        """The suite's arrays and flags in ``_sense_row``'s order (after its state arguments)."""
+        return (self._sigma, self._walk, self._idx, self._scale, self._res, self._res_safe, self.low, self.high,
+                self._pair_s, self._pair_c, self._quantize, self.latency_steps, self.hold_steps, self._timed)
 
     def info(self) -> dict[str, Any]:
         """``{"bias": {name: bias}}``: the bias in the sample taken at the last step (SI, rad) of
@@ -414,7 +415,7 @@ class SensorModel:
         return {"bias": dict(zip(self.sensed_names, self._last_bias.tolist()))}
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _sense_step(x, err, idx, scale, res, res_safe, low, high, pair_s, pair_c, quantize):
     """The noise, bias and quantization of one step on the observation ``x`` (in place):
     scalars ``idx`` (SI value = obs * ``scale``), then the sin/cos pairs (one angle each);
@@ -437,17 +438,65 @@ def _sense_step(x, err, idx, scale, res, res_safe, low, high, pair_s, pair_c, qu
         x[pair_c[j]] = math.cos(a)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _sense_row(x, z, bias, last_bias, k, buf, err, sigma, walk, idx, scale, res, res_safe, low, high,
+               pair_s, pair_c, quantize, latency, hold, timed, out):
+    """One stream's sensed observation ``out`` at its step ``k`` from the exact ``x`` (float64,
+    modified), with this step's standard normal draws ``z`` (the white noise of the m sensed
+    quantities, then their bias walk): the module docstring's model. Updates the bias in
+    place (``last_bias``: the bias in this sample) and the delay line ``buf``; ``err`` is
+    scratch (m,). The single stream (``SensorModel.apply``) and the rows of a vector env
+    (``SensorRows``) both step through this function."""
+    m = sigma.shape[0]
+    if m:
+        for j in range(m):
+            err[j] = bias[j] + sigma[j] * z[j]
+        _sense_step(x, err, idx, scale, res, res_safe, low, high, pair_s, pair_c, quantize)
+        for j in range(m):
+            last_bias[j] = bias[j]
+            bias[j] = bias[j] + walk[j] * z[m + j]
+    if timed:
+        _delay_line(buf, x, k, latency, hold, out)
+    else:
+        for i in range(x.shape[0]):
+            out[i] = x[i]
+
+
 @njit(cache=True, error_model="numpy")
+def _sense_rows(x, rows, z, pos, bias, last_bias, k, buf, err, sigma, walk, idx, scale, res, res_safe, low, high,
+                pair_s, pair_c, quantize, latency, hold, timed, out):
+    """``_sense_row`` for ``rows`` of a batch: ``x[r]`` (exact) -> ``out[r]`` is row ``rows[r]``,
+    whose draws are read from its buffer ``z[i]`` at ``pos[i]`` (the caller has made sure 2 m
+    are there); advances ``pos`` and the step counters ``k``."""
+    m2 = 2 * sigma.shape[0]
+    for r in range(rows.shape[0]):
+        i = rows[r]
+        p = pos[i]
+        _sense_row(x[r], z[i, p:p + m2], bias[i], last_bias[i], k[i], buf[i], err, sigma, walk, idx, scale, res,
+                   res_safe, low, high, pair_s, pair_c, quantize, latency, hold, timed, out[r])
+        pos[i] = p + m2
+        k[i] += 1
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _delay_line(buf, x, k, latency, hold, out):
     """Sample-and-hold and latency: store step ``k``'s sensed ``x`` and read each channel's
     delayed, held sample into ``out`` (``held_(k - d)``, or ``held_0`` while k < d)."""
     depth = buf.shape[0]
+    slot = k % depth
     for i in range(x.shape[0]):
-        buf[k % depth, i] = x[i]
+        buf[slot, i] = x[i]
     for i in range(x.shape[0]):
         d, h = latency[i], hold[i]
-        j = h * ((k - d) // h) if k >= d else 0
-        out[i] = buf[j % depth, i]
+        if k < d:
+            j = 0
+        elif h == 1:
+            j = k - d
+        else:
+            j = h * ((k - d) // h)
+        # 0 <= k - j <= d + h - 1 < depth: sample j's slot without another division
+        s = slot - (k - j)
+        out[i] = buf[s + depth if s < 0 else s, i]
 
 
 class SensorStream:
@@ -479,6 +528,93 @@ class SensorStream:
 
     def info(self) -> dict[str, Any]:
         return self.model.info()
+
+
+class SensorRows:
+    """The sensor streams of N rows with one suite (``SensorModel``'s), stepped by one compiled
+    call (``_sense_rows``): row i is a ``SensorStream`` of its own generator, bit for bit.
+
+    Each row draws its standard normals ahead in blocks (``block_steps`` steps' worth) from
+    its own generator and takes them in the stream's order (a reset's turn-on biases, then each
+    step's noise and bias walk), so the values are those of the single stream, which draws
+    them one step at a time; only the rows whose block is used up draw again (a Python call
+    per row every ``block_steps`` steps, not per step). ``start(i, seed)`` / ``restart(i)``:
+    ``SensorStream.start`` / ``restart`` of row i; ``apply(obs, rows)``: the sensed
+    observations of ``rows`` (all by default); ``info()``: {"bias": {name: (N,)}}.
+    """
+
+    def __init__(self, model: SensorModel, n: int, block_steps: int = 32) -> None:
+        self.model = model
+        self.n = int(n)
+        m = model._sigma.size
+        self._m = m
+        self._width = max(2 * m * int(block_steps), m)
+        self._z = np.zeros((self.n, self._width))
+        self._pos = np.full(self.n, self._width, np.int64)  # empty blocks
+        self.rngs: list[np.random.Generator | None] = [None] * self.n
+        self.bias = np.zeros((self.n, m))
+        self.last_bias = np.zeros((self.n, m))
+        self.k = np.zeros(self.n, np.int64)
+        self._buf = np.zeros((self.n, model._depth, len(model.obs_names)))
+        self._err = np.zeros(m)
+        self._all = np.arange(self.n)
+
+    @property
+    def is_ideal(self) -> bool:
+        return self.model.is_ideal
+
+    def start(self, i: int, seed: int | None) -> None:
+        if seed is not None or self.rngs[i] is None:
+            self.rngs[i] = sensor_rng(seed)
+            self._pos[i] = self._width  # a new generator: the old one's draws are void
+        self._reset_row(i)
+
+    def restart(self, i: int) -> None:
+        if self.rngs[i] is None:
+            self.rngs[i] = sensor_rng(None)
+            self._pos[i] = self._width
+        self._reset_row(i)
+
+    def _reset_row(self, i: int) -> None:
+        m = self._m
+        if m:
+            self._ensure(i, m)
+            p = self._pos[i]
+            self.bias[i] = self.model._bias0 * self._z[i, p:p + m]
+            self._pos[i] = p + m
+        self.last_bias[i] = self.bias[i]
+        self.k[i] = 0
+
+    def _ensure(self, i: int, count: int) -> None:
+        """At least ``count`` unread draws in row i's block: the unread ones move to the front
+        and the generator fills the rest (its next values, in order)."""
+        p = int(self._pos[i])
+        rest = self._width - p
+        if rest >= count:
+            return
+        row = self._z[i]
+        row[:rest] = row[p:].copy()
+        self.rngs[i].standard_normal(out=row[rest:])
+        self._pos[i] = 0
+
+    def apply(self, obs: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        """Sensed observations (same dtype) of ``rows`` (default all; ``obs[r]`` is row ``rows[r]``)."""
+        if self.model.is_ideal:
+            return obs
+        rows = self._all if rows is None else np.asarray(rows, np.int64)
+        m2 = 2 * self._m
+        if m2:
+            for i in np.flatnonzero(self._pos[rows] + m2 > self._width):
+                self._ensure(int(rows[i]), m2)
+        x = np.array(obs, dtype=np.float64).reshape(len(rows), -1)
+        out = np.empty_like(x)
+        _sense_rows(x, rows, self._z, self._pos, self.bias, self.last_bias, self.k, self._buf, self._err,
+                    *self.model.constants(), out)
+        return out.astype(np.asarray(obs).dtype)
+
+    def info(self) -> dict[str, Any]:
+        """``{"bias": {name: (N,) array}}``: each row's bias in its last sample (``SensorModel.info``)."""
+        return {"bias": dict(zip(self.model.sensed_names, self.last_bias.T.copy()))}
 
 
 def _env_facts(env: Any, obs_names: Sequence[str] | None, control_hz: float | None, what: str):
@@ -532,8 +668,9 @@ class SensorWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
 
 
 class SensorVectorWrapper(VectorWrapper):
-    """The vector version of ``SensorWrapper``: one ``SensorModel`` and one sensor generator
-    per row, so row i equals a ``SensorWrapper`` single env seeded ``seed + i`` bit for bit.
+    """The vector version of ``SensorWrapper``: one sensor generator per row, every row stepped
+    in one compiled call (``SensorRows``), so row i equals a ``SensorWrapper`` single env seeded
+    ``seed + i`` bit for bit. ``sensor``: the suite's ``SensorModel``.
 
     ``reset(seed=s)`` seeds row i with ``sensor_rng(s + i)`` (a list gives each row its seed);
     an autoreset row restarts its sensor with its continued generator, as a single env's
@@ -548,14 +685,14 @@ class SensorVectorWrapper(VectorWrapper):
         super().__init__(env)
         names, hz = _env_facts(env, obs_names, control_hz, "SensorVectorWrapper")
         low, high = _bounds(env.single_observation_space)
-        self.sensors = [SensorModel(sensors, names, hz, low, high, kinds) for _ in range(env.num_envs)]
-        self._streams = [SensorStream(m) for m in self.sensors]
+        self.sensor = SensorModel(sensors, names, hz, low, high, kinds)
+        self._rows = SensorRows(self.sensor, env.num_envs)
         self._mode = AutoresetMode(env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP))
         self._needs_reset = np.zeros(env.num_envs, bool)
 
     @property
     def is_ideal(self) -> bool:
-        return self.sensors[0].is_ideal
+        return self.sensor.is_ideal
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
         obs, info = self.env.reset(seed=seed, options=options)
@@ -568,8 +705,8 @@ class SensorVectorWrapper(VectorWrapper):
             seeds = list(seed)
             if len(seeds) != n:
                 raise ValueError(f"seed list has {len(seeds)} entries, expected num_envs={n}")
-        for stream, s in zip(self._streams, seeds):
-            stream.start(s)
+        for i, s in enumerate(seeds):
+            self._rows.start(i, s)
         self._needs_reset[:] = False
         obs = self._apply_rows(obs)
         info["sensor"] = self._info()
@@ -583,24 +720,21 @@ class SensorVectorWrapper(VectorWrapper):
         done = np.asarray(terminated) | np.asarray(truncated)
         if self._mode == AutoresetMode.NEXT_STEP:
             for i in np.flatnonzero(self._needs_reset):  # these rows were reset by this step
-                self._streams[i].restart()
+                self._rows.restart(int(i))
             self._needs_reset = done.copy()
         elif "final_obs" in info:  # SAME_STEP: the ending episode's last observation, then the reset
             final = info["final_obs"].copy()
-            for i in np.flatnonzero(done):
-                final[i] = self._streams[i].apply(info["final_obs"][i])
-                self._streams[i].restart()
+            rows = np.flatnonzero(done)
+            final[rows] = self._rows.apply(info["final_obs"][rows], rows)
+            for i in rows:
+                self._rows.restart(int(i))
             info["final_obs"] = final
         obs = self._apply_rows(obs)
         info["sensor"] = self._info()
         return obs, reward, terminated, truncated, info
 
     def _apply_rows(self, obs: np.ndarray) -> np.ndarray:
-        if self.is_ideal:
-            return obs
-        return np.stack([s.apply(obs[i]) for i, s in enumerate(self.sensors)])
+        return self._rows.apply(obs)
 
     def _info(self) -> dict[str, Any]:
-        names = self.sensors[0].sensed_names
-        bias = np.array([s._last_bias for s in self.sensors]).reshape(self.num_envs, len(names))
-        return {"bias": {nm: bias[:, j].copy() for j, nm in enumerate(names)}}
+        return self._rows.info()

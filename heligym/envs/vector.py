@@ -23,7 +23,7 @@ from .config import clip_action_into, make_config
 from .core import SimCore, core_info
 from .env import EnvInterface
 from .registration import resolve_task
-from .sensors import SensorModel, SensorStream
+from .sensors import SensorModel, SensorRows
 from .task import Task
 
 
@@ -64,10 +64,11 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
         self._needs_reset = np.zeros(n, bool)
         self._rngs: list[np.random.Generator] = [np.random.default_rng() for _ in range(n)]
         self._options: dict | None = None
-        # the sensors= suite, one stream per row (row i as a single env seeded seed + i)
-        self._sensors = [SensorStream(SensorModel(self.config.sensors, spec.obs_names, self.config.control_hz,
-                                                  -spec.obs_limit, spec.obs_limit)) for _ in range(n)]
-        self._sensing = not self._sensors[0].is_ideal
+        # the sensors= suite, one stream per row (row i as a single env seeded seed + i), all rows
+        # stepped in one compiled call
+        self._sensors = SensorRows(SensorModel(self.config.sensors, spec.obs_names, self.config.control_hz,
+                                               -spec.obs_limit, spec.obs_limit), n)
+        self._sensing = not self._sensors.is_ideal
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
         seeds: list[int | None] = [None] * self.num_envs
@@ -87,8 +88,8 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
         info = core_info(self._core, None, reset=True)
         obs = self._core.obs.astype(np.float32)
         if self._sensing:
-            for stream, s in zip(self._sensors, seeds):
-                stream.start(s)
+            for i, s in enumerate(seeds):
+                self._sensors.start(i, s)
             obs = self._sense(obs, info)
         return obs, info
 
@@ -104,7 +105,7 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
             self._reset_rows(reset_rows)  # a reset row's code is 0: reason "", not terminated
             if self._sensing:
                 for i in reset_rows:
-                    self._sensors[i].restart()
+                    self._sensors.restart(int(i))
             core.reward[reset_rows] = 0.0
             truncated[reset_rows] = False
             terminated = core.code != 0
@@ -119,9 +120,9 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
                          "final_state": final["state"]}
                 reasons = final["termination_reason"]
                 if self._sensing:  # the ending episode's last observation, sensed, then the restart
+                    extra["final_obs"][done] = self._sensors.apply(extra["final_obs"][done], done)
                     for i in done:
-                        extra["final_obs"][i] = self._sensors[i].apply(extra["final_obs"][i])
-                        self._sensors[i].restart()
+                        self._sensors.restart(int(i))
                 self._reset_rows(done)
         info = core_info(core, None, reset=False)
         if extra:
@@ -134,9 +135,8 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
 
     def _sense(self, obs: np.ndarray, info: dict) -> np.ndarray:
         """Every row's observation through its sensor stream; info["sensor"]["bias"] {name: (N,)}."""
-        out = np.stack([s.apply(obs[i]) for i, s in enumerate(self._sensors)])
-        per_row = [s.info()["bias"] for s in self._sensors]
-        info["sensor"] = {"bias": {k: np.array([b[k] for b in per_row]) for k in per_row[0]}}
+        out = self._sensors.apply(obs)
+        info["sensor"] = self._sensors.info()
         return out
 
     def _reset_rows(self, rows: np.ndarray) -> None:
