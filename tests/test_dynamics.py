@@ -171,15 +171,23 @@ def test_raw_view_writes_through_and_passes_other_layouts_unchanged():
 def test_warm_started_inflow_and_outputs_only_evaluations(bo105):
     # the integrator starts each RK4 stage's inflow solves from the previous stage's inflows
     # and evaluates only the outputs at the end of a step: the same step as RK4 written out
-    # with cold-started full evaluations, to round-off, at hover and 120 kt under a doublet-sized
-    # control offset; and an outputs-only evaluation leaves dx alone and writes the outputs of
-    # the full one
+    # with cold-started full evaluations, to round-off, at hover, 120 kt and in a 6 m/s vertical
+    # descent from hover (the vortex-ring branch), with the quasi-steady and the Pitt-Peters
+    # inflow, under a doublet-sized control offset; and an outputs-only evaluation leaves dx
+    # alone and writes the outputs of the full one
+    from heligym.physics import parameters as ip
     from heligym.physics.integrator import N_WORK, WORK_WIDTH, step_into
 
-    for speed in (0.0, 120.0):
+    for speed, sink, inflow in ((0.0, 0.0, 0), (120.0, 0.0, 0), (0.0, 6.0, 0), (0.0, 0.0, 1), (120.0, 0.0, 1)):
         t = heligym.trim(bo105, speed_kt=speed)
         x, u, wind, prm, dt = t.state.copy(), t.control_vector + np.array([0.01, -0.02, 0.01, 0.02]), t.wind, \
-            t.params, 0.02
+            t.params.copy(), 0.02
+        x[cv.W] += sink
+        if inflow:  # the inflow states start at the quasi-steady inflow, as an env reset sets them
+            aux0 = np.empty(cv.N_AUX)
+            derivative(x, u, wind, prm, np.empty(cv.N_STATE), aux0)
+            x[cv.LAM0], x[cv.LAM1S], x[cv.LAM1C] = aux0[cv.A_LAMBDA0], aux0[cv.A_LAMBDA1S], aux0[cv.A_LAMBDA1C]
+            prm[ip.OPT_INFLOW] = 1.0
         ref = x.copy()
         dx, aux = np.empty(cv.N_STATE), np.empty(cv.N_AUX)
         for _ in range(50):
