@@ -116,9 +116,11 @@ def _glauert_root(ct0: float, kct: float, mu: float, muz: float, kg: float, gues
             lo = x
         else:  # x is the root (moving on would bisect away from it)
             return kg * x
-        df = 2.0 * s + 2.0 * x * d / max(s, 1e-12) + 0.5 * kg * kct
-        if df > 0.0:
-            step = f / df
+        # f' = 2 s + 2 x d / s + kg kct / 2; the step f / f' = f s / (f' s): one division
+        ss = max(s, 1e-12)
+        den = (2.0 * s + 0.5 * kg * kct) * ss + 2.0 * x * d
+        if den > 0.0:
+            step = f * ss / den
             # Newton converges quadratically: a step below 1e-10 leaves an error ~1e-20
             if abs(step) < 1e-10:
                 return kg * (x - step)
@@ -203,10 +205,11 @@ def _axial_empirical_root(ct0: float, kct: float, muz: float, kg: float, guess: 
             f, df = x, 1.0
         else:
             lh = math.sqrt(0.5 * ct)
-            y = -muz / lh
+            inv_lh = 1.0 / lh
+            y = -muz * inv_lh
             e, de = _empirical_ratio_slope(y)
             f = x - kg * lh * e
-            df = 1.0 + kg * kct * (e - y * de) / (8.0 * lh)
+            df = 1.0 + 0.125 * kg * kct * (e - y * de) * inv_lh
         if f > 0.0:
             hi = x
         elif f < 0.0:
@@ -238,10 +241,10 @@ def ground_effect_factor(ct0: float, kct: float, mu: float, muz: float, height_o
     if ground_effect <= 0.0:
         return 1.0
     ct_est = max(kct * (ct0 + 0.5 * muz), 1e-12)
-    lam_h0 = math.sqrt(0.5 * ct_est)
     zr = max(height_over_r, 0.5)
-    g = 1.0 / (16.0 * zr * zr)
-    return 1.0 - ground_effect * g / (1.0 + (mu / lam_h0) ** 2)
+    # (R/4z)^2 / (1 + mu^2/lambda_h^2) with lambda_h^2 = CT/2 taken as it is: one division, no root
+    lam_h2 = 0.5 * ct_est
+    return 1.0 - ground_effect * lam_h2 / (16.0 * zr * zr * (lam_h2 + mu * mu))
 
 
 @njit(cache=True, error_model="numpy")
