@@ -321,16 +321,20 @@ def env_rows(quick: bool) -> list:
     out = []
     n = 5000 if quick else 20000
     hover = gym.make("heligym/Hover-v0")
+    minimal = gym.make("heligym/Hover-v0", info="minimal")
     cartpole = gym.make("CartPole-v1")
     _env_rate(hover, 200)
-    rates = _interleaved_rates({"hover": hover, "cartpole": cartpole}, 2 * n, 10)
-    r_heli, r_cart = rates["hover"], rates["cartpole"]
+    _env_rate(minimal, 200)
+    rates = _interleaved_rates({"hover": hover, "cartpole": cartpole, "minimal": minimal}, 2 * n, 10)
+    r_heli, r_cart, r_min = rates["hover"], rates["cartpole"], rates["minimal"]
     gust = gym.make("heligym/GustRejection-v0")
     _env_rate(gust, 200)
     r_gust = _env_rate(gust, n)
     out.append(("gym.make('heligym/Hover-v0'), random actions", 1e6 / r_heli, "us/step", r_heli))
     out.append(("gym.make('CartPole-v1'), random actions", 1e6 / r_cart, "us/step", r_cart))
     out.append(("  ratio heligym / CartPole", r_heli / r_cart, "", r_heli / r_cart))
+    out.append(("Hover-v0, info='minimal'", 1e6 / r_min, "us/step", r_min))
+    out.append(("  ratio info='minimal' / CartPole", r_min / r_cart, "", r_min / r_cart))
     out.append(("gym.make('heligym/GustRejection-v0') (turbulence on)", 1e6 / r_gust, "us/step", r_gust))
     # the controller-realism options, on against off in this run
     from heligym.envs.sensors import SensorWrapper
@@ -371,6 +375,7 @@ def env_rows(quick: bool) -> list:
     # the issue-13 vector case with the controller-realism states on (servos, Pitt-Peters)
     cases.append(("heligym/Hover-v0", 1024 if quick else 4096, {"actuators": servos, "inflow": "pitt-peters"}))
     cases.append(("heligym/Hover-v0", 1024 if quick else 4096, {"sensors": "imu-gps"}))
+    cases.append(("heligym/Hover-v0", 1024 if quick else 4096, {"info": "minimal"}))
     vector = []
     r_cart_best = r_cart
     for env_id, nb, kw in cases:
@@ -389,7 +394,8 @@ def env_rows(quick: bool) -> list:
                 venv.step(acts[k % 8])
             rate = max(rate, nb * reps / (time.perf_counter() - t))
             r_cart_best = max(r_cart_best, _env_rate(cartpole, n // 5))
-        label = " + servos + Pitt-Peters" if "actuators" in kw else " + imu-gps sensors" if "sensors" in kw else ""
+        label = (" + servos + Pitt-Peters" if "actuators" in kw else " + imu-gps sensors" if "sensors" in kw
+                 else ", info='minimal'" if "info" in kw else "")
         vector.append((env_id.split("/")[1] + label, nb, rate,
                        r_gust if "Gust" in env_id else r_heli))
     out.append(("gym.make('CartPole-v1'), best block of the run", 1e6 / r_cart_best, "us/step", r_cart_best))

@@ -174,6 +174,7 @@ def test_out_of_range_actions_are_clipped():
     (dict(wind={"gusts": [{"amplitude_mps": 3.0, "length_m": 0.0}]}), ValueError, r"wind.gusts\[0\].length_m=0.0"),
     (dict(speed_kt=80.0), ValueError, "speed_kt is not a Hover-v0 keyword"),
     (dict(colour="red"), TypeError, "colour"),
+    (dict(info="lean"), ValueError, r"info='lean' must be one of \('full', 'minimal'\)"),
 ])
 def test_bad_keywords_raise(kwargs, exc, msg):
     with pytest.raises(exc, match=msg):
@@ -393,3 +394,42 @@ def test_vector_reset_seeds_must_be_non_negative_integers():
         venv.reset(seed=-1)
     with pytest.raises(TypeError, match="seed=1.5 must be a non-negative integer"):
         venv.reset(seed=1.5)
+
+
+def test_minimal_info_keeps_the_trajectory_and_holds_only_its_keys():
+    """``info="minimal"``: a step's info is ``time_s``, ``termination_reason`` (and the task's
+    keys), the reset's stays full, and observations, rewards and flags are the full env's
+    bit for bit (random sticks with resets, turbulence and sensors on); the vector env the same
+    with arrays, in SameStep mode too (no final_state, the final observations as with full)."""
+    kw = dict(max_episode_seconds=1.0, sensors="imu-gps",
+              wind={"turbulence": {"model": "dryden", "sigma_mps": 1.0}})
+    full = gym.make("heligym/Hover-v0", **kw)
+    lean = gym.make("heligym/Hover-v0", info="minimal", **kw)
+    o1, i1 = full.reset(seed=4)
+    o2, i2 = lean.reset(seed=4)
+    assert np.array_equal(o1, o2) and "state" in i2 and "trim" in i2
+    acts = np.random.default_rng(0).uniform(-0.3, 0.3, (120, 4)).astype(np.float32)
+    ends = 0
+    for a in acts:
+        r1, r2 = full.step(a), lean.step(a)
+        assert np.array_equal(r1[0], r2[0]) and r1[1:4] == r2[1:4]
+        assert set(r2[4]) == {"time_s", "termination_reason"}
+        assert r2[4]["time_s"] == r1[4]["time_s"] and r2[4]["termination_reason"] == r1[4]["termination_reason"]
+        if r1[2] or r1[3]:
+            ends += 1
+            assert np.array_equal(full.reset()[0], lean.reset()[0])
+    assert ends >= 1
+    for mode in ("NextStep", "SameStep"):
+        vf = gym.make_vec("heligym/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point",
+                          autoreset_mode=mode, **kw)
+        vl = gym.make_vec("heligym/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point",
+                          autoreset_mode=mode, info="minimal", **kw)
+        assert np.array_equal(vf.reset(seed=2)[0], vl.reset(seed=2)[0])
+        for a in acts[:70]:
+            act = np.stack([a, -a, 0.5 * a])
+            f, m = vf.step(act), vl.step(act)
+            assert all(np.array_equal(x, y) for x, y in zip(f[:4], m[:4]))
+            assert set(m[4]) - {"final_obs", "_final_obs"} == {"time_s", "termination_reason"}
+            assert np.array_equal(f[4]["termination_reason"], m[4]["termination_reason"])
+            if "final_obs" in f[4]:
+                assert np.array_equal(f[4]["final_obs"], m[4]["final_obs"]) and "final_state" not in m[4]

@@ -41,6 +41,8 @@ class EnvConfig:
     rotor_speed_dynamics: bool = True
     # the main-rotor inflow model: "quasi-steady" (Helisim's) or "pitt-peters" (inflow states)
     inflow: str = "quasi-steady"
+    # what a step's info holds: "full" (every documented key) or "minimal" (``MINIMAL_INFO_KEYS``)
+    info: str = "full"
     reset_noise: Mapping[str, float] = field(default_factory=dict)
     # servo values ``physics.actuators.KEYS`` (all 0: ideal): the aircraft file's, then ``actuators=``
     actuators: Mapping[str, float] = field(default_factory=lambda: {k: 0.0 for k in ACTUATOR_KEYS})
@@ -112,6 +114,12 @@ def _range(name: str, rng: Any) -> tuple[float, float] | None:
 _UNSET: Any = object()
 
 
+# ``info=``: "full" builds every documented key at every step; "minimal" keeps, after a step,
+# only what ends or times an episode (the reset's info stays full: it is built once per episode)
+INFO_LEVELS = ("full", "minimal")
+MINIMAL_INFO_KEYS = ("time_s", "termination_reason")
+
+
 def make_config(
     task: Task,
     aircraft: "str | Aircraft" = "bo105",
@@ -130,6 +138,7 @@ def make_config(
     trim_in_wind: bool = False,
     rotor_speed_dynamics: bool = True,
     inflow: str = "quasi-steady",
+    info: str = "full",
     **task_options: Any,
 ) -> EnvConfig:
     """Validate the constructor keywords of an env running ``task``.
@@ -157,6 +166,8 @@ def make_config(
     if not isinstance(rotor_speed_dynamics, (bool, np.bool_)):
         raise TypeError(f"rotor_speed_dynamics={rotor_speed_dynamics!r} must be a bool")
     inflow_option(inflow)  # ValueError naming the value unless a known model
+    if not isinstance(info, str) or info not in INFO_LEVELS:
+        raise ValueError(f"info={info!r} must be one of {INFO_LEVELS}")
     chz = positive_int("control_hz", control_hz, MAX_RATE_HZ)
     phz = positive_int("physics_hz", physics_hz, MAX_RATE_HZ)
     if phz % chz != 0:
@@ -192,7 +203,7 @@ def make_config(
         wind=wind_cfg, task_options=task.parse_options(task_options),
         actuators=actuator_spec(ac, actuators), sensors=make_sensor_config(sensors),
         randomize=parse_randomize(ac, randomize), trim_in_wind=_trim_in_wind(trim_in_wind, speed, wind_cfg),
-        rotor_speed_dynamics=bool(rotor_speed_dynamics), inflow=inflow,
+        rotor_speed_dynamics=bool(rotor_speed_dynamics), inflow=inflow, info=info,
     )
 
 

@@ -335,9 +335,20 @@ def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
     Keys: ``state`` (position, velocities, rates, attitude and the outputs of
     ``conventions.AUX_NAMES``), ``wind`` (air velocity at the rotor hub, NED, and rotational
     turbulence, body), ``target`` (the task's ``target_fields``), ``time_s``; after a step also
-    ``reward_terms`` and ``termination_reason``; after a reset ``trim_action``.
+    ``reward_terms`` and ``termination_reason``; after a reset ``trim_action``. With the env
+    keyword ``info="minimal"`` a step's info holds ``time_s``, ``termination_reason`` and the
+    task's own keys only.
     """
     task = core.cfg.task
+    if not reset and core.cfg.info == "minimal":  # config.MINIMAL_INFO_KEYS, and the task's keys
+        if row is not None:
+            info = {"time_s": int(core.steps[row]) / core.cfg.control_hz,
+                    "termination_reason": core.reasons[int(core.code[row]) + core.n_physics_codes]}
+        else:
+            info = {"time_s": core.steps / core.cfg.control_hz, "termination_reason": core.reason(core.code)}
+        if task.info is not None:
+            info.update(task.info(core.task[row:row + 1], True) if row is not None else task.info(core.task, False))
+        return info
     if row is not None:
         # one tolist per array: python floats without a float() call per entry
         info: dict[str, Any] = {"state": dict(zip(_STATE_AND_OUTPUT_NAMES,

@@ -140,7 +140,8 @@ class HeliEnv(EnvInterface, gym.Env):
     ``rotor_speed_dynamics`` (True: the rotor speed a state with its drive train, engines and
     governor; False: constant rotor speed), ``inflow`` ("quasi-steady", the default;
     "pitt-peters" or "pitt-peters-total": three dynamic-inflow states, docs/dynamic_inflow.md), ``max_episode_seconds``
-    (30), ``wind`` (dict, see the README), ``reset_noise`` ({"position_m", "velocity_mps",
+    (30), ``info`` ("full", the default, or "minimal": see Info), ``wind`` (dict, see the
+    README), ``reset_noise`` ({"position_m", "velocity_mps",
     "attitude_deg", "rates_dps"}),
     ``mass_range`` (fractions), ``cg_range_m``, the task options (``reward_scales``,
     ``reward_weights``, ``max_attitude_deg``, ``max_distance_m``, ``min_height_m``) and
@@ -148,7 +149,10 @@ class HeliEnv(EnvInterface, gym.Env):
 
     ## Info
     ``state`` (SI, rad), ``wind`` (at the rotor hub), ``target``, ``time_s``; after a reset
-    ``trim`` and ``trim_action``; after a step ``reward_terms`` and ``termination_reason``.
+    ``trim`` and ``trim_action``; after a step ``reward_terms`` and ``termination_reason``
+    (docs/conventions.md). ``info="minimal"``: a step's info holds only ``time_s``,
+    ``termination_reason`` and the task's own keys (the reset's stays full), for loops that
+    read nothing else (about a third of the step's time; docs/performance.md).
 
     ## Version History
     * v0: first release (heligym 0.1); heligym 0.2 composes the same envs from task specs,
@@ -223,7 +227,8 @@ class HeliEnv(EnvInterface, gym.Env):
         if reset:
             self._sensors.start(seed)
         obs = self._sensors.apply(obs)
-        info["sensor"] = self._sensors.info()
+        if reset or self.config.info == "full":
+            info["sensor"] = self._sensors.info()
         return obs
 
     def render(self):

@@ -116,8 +116,9 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
             reward = core.reward.copy()  # the step's reward: a reset re-runs the observe kernel
             if done.size:
                 final = core_info(core, None, reset=False)
-                extra = {"final_obs": core.obs.astype(np.float32), "_final_obs": terminated | truncated,
-                         "final_state": final["state"]}
+                extra = {"final_obs": core.obs.astype(np.float32), "_final_obs": terminated | truncated}
+                if "state" in final:  # not with info="minimal"
+                    extra["final_state"] = final["state"]
                 reasons = final["termination_reason"]
                 if self._sensing:  # the ending episode's last observation, sensed, then the restart
                     extra["final_obs"][done] = self._sensors.apply(extra["final_obs"][done], done)
@@ -130,13 +131,14 @@ class HeliVectorEnv(EnvInterface, VectorEnv):
         info.update(extra)
         obs = core.obs.astype(np.float32)
         if self._sensing:
-            obs = self._sense(obs, info)
+            obs = self._sense(obs, info, self.config.info == "full")
         return obs, reward, terminated, truncated, info
 
-    def _sense(self, obs: np.ndarray, info: dict) -> np.ndarray:
+    def _sense(self, obs: np.ndarray, info: dict, with_info: bool = True) -> np.ndarray:
         """Every row's observation through its sensor stream; info["sensor"]["bias"] {name: (N,)}."""
         out = self._sensors.apply(obs)
-        info["sensor"] = self._sensors.info()
+        if with_info:
+            info["sensor"] = self._sensors.info()
         return out
 
     def _reset_rows(self, rows: np.ndarray) -> None:
