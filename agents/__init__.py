@@ -55,6 +55,8 @@ class RandomAgent:
 
 AGENTS = {"pid": PIDAgent, "lqr": LQRAgent, "trim": TrimHoldAgent, "random": RandomAgent,
           "autorotation": AutorotationAgent, "landing": LandingAgent}
+# the baselines that fly from info["state"] and info["target"] (not from the observation)
+STATE_READERS = ("pid", "lqr", "autorotation", "landing")
 # Pretrained stable-baselines3 policies shipped with the package (train.json in each folder
 # says how each was trained and the command that reproduces it).
 PRETRAINED = {"ppo-hover": "pretrained/ppo-hover", "ppo-gust": "pretrained/ppo-gust"}
@@ -65,6 +67,10 @@ def make_agent(name_or_path: str, env, **kwargs: Any):
     baseline name, or the path of a saved stable-baselines3 model (directory with
     ``model.zip`` and ``vecnormalize.pkl``, or the zip itself)."""
     if name_or_path in AGENTS:
+        config = getattr(getattr(env, "unwrapped", env), "config", None)
+        if name_or_path in STATE_READERS and getattr(config, "info", "full") != "full":
+            raise ValueError(f"agent={name_or_path!r} reads info['state'] and info['target'] at every step; the env "
+                             f"was made with info={config.info!r}: make it with info='full' (the default)")
         return AGENTS[name_or_path](env, **kwargs)
     from pathlib import Path
 

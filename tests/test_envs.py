@@ -433,3 +433,12 @@ def test_minimal_info_keeps_the_trajectory_and_holds_only_its_keys():
             assert np.array_equal(f[4]["termination_reason"], m[4]["termination_reason"])
             if "final_obs" in f[4]:
                 assert np.array_equal(f[4]["final_obs"], m[4]["final_obs"]) and "final_state" not in m[4]
+
+
+def test_state_reading_baselines_refuse_a_minimal_info_env():
+    from agents import make_agent
+
+    env = gym.make("heligym/Hover-v0", info="minimal")
+    with pytest.raises(ValueError, match="agent='pid' reads info\\['state'\\].*info='minimal'"):
+        make_agent("pid", env)
+    assert make_agent("trim", env) is not None  # the trim-hold agent reads only the reset's info
