@@ -225,6 +225,16 @@ def test_pickle_and_deepcopy_continue_identically():
     o1 = env.step(a)[0]
     assert np.array_equal(o1, twin.step(a)[0])
     assert np.array_equal(o1, clone.step(a)[0])
+    for _ in range(20):  # on both ways round of the swapping state buffers
+        r = env.step(a)
+        for other in (twin, clone):
+            r2 = other.step(a)
+            assert np.array_equal(r[0], r2[0]) and r[1] == r2[1] and r[4]["state"] == r2[4]["state"]
+    # a state written into a copy's arrays is the state its kernel steps (and only the copy's)
+    from heligym.physics import conventions as cv
+
+    clone._core.x[0, cv.U] += 1.0  # m/s
+    assert clone.step(a)[4]["state"]["u"] - env.step(a)[4]["state"]["u"] > 0.9
 
 
 def test_render_rgb_array_changes_with_state():

@@ -30,7 +30,7 @@ from ..wind import WindField, make_field
 from ..wind.field import steady_wind_at
 from .config import EnvConfig, check_reset_options
 from .controls import N_CTRL_ROW, ControlMapping
-from .kernel import PHYSICS_REASONS, SCRATCH_ROWS
+from .kernel import PHYSICS_REASONS, SCRATCH_ROWS, pack_layout, packed_views
 from .task import EpisodeStart
 
 GROUND_ALTITUDE_M = 0.0
@@ -173,26 +173,29 @@ class SimCore:
         self.n = n
         task = cfg.task
         kernels = task.kernels
+        self._parallel = parallel
         self._step_kernel = kernels.step_parallel if parallel else kernels.step
         self._observe_kernel = kernels.observe
         self.cache = TrimCache()
-        self.x = np.zeros((n, cv.N_STATE))
-        self.x_next = np.zeros((n, cv.N_STATE))
-        self._scratch = np.zeros((n, SCRATCH_ROWS, WORK_WIDTH))  # the step kernel's work space
-        self.aux = np.zeros((n, cv.N_AUX))
-        self.prm = np.zeros((n, pack_params(cfg.aircraft).size))
-        self.ctrl = np.zeros((n, N_CTRL_ROW))
-        # servos: one parameter row for all rows (the aircraft's), a state per row
-        self.servo_par = np.tile(pack_servo_row(cfg.actuators, cfg.aircraft.control_ranges, cfg.dt), (n, 1))
-        self.servo = np.zeros((n, N_SERVO_STATE))
+        # the float arrays the step kernel reads and writes, as views of one buffer (the serial
+        # kernel takes the buffer: one argument instead of 17); x and x_next swap every step
+        servo_row = pack_servo_row(cfg.actuators, cfg.aircraft.control_ranges, cfg.dt)
         self.servo_ideal = actuators_ideal(cfg.actuators)
-        self.wind = np.zeros((n, cv.N_WIND))
-        self.task = np.zeros((n, task.row_size))
-        self.obs = np.zeros((n, task.n_obs))
-        self.terms = np.zeros((n, len(task.reward_terms)))
-        self.reward = np.zeros(n)
+        self._shapes = {
+            "x": (n, cv.N_STATE), "x_next": (n, cv.N_STATE), "action": (n, 4), "wind": (n, cv.N_WIND),
+            "prm": (n, pack_params(cfg.aircraft).size), "ctrl": (n, N_CTRL_ROW), "servo": (n, N_SERVO_STATE),
+            "servo_par": (n, servo_row.size), "task": (n, task.row_size), "aux": (n, cv.N_AUX),
+            "obs": (n, task.n_obs), "reward": (n,), "terms": (n, len(task.reward_terms)),
+            "scratch": (n, SCRATCH_ROWS, WORK_WIDTH),  # the step kernel's work space
+            "dt": (1,)}
+        size, self._layout = pack_layout(self._shapes, self.servo_ideal, cfg.n_sub)
+        self._buf = np.zeros(size)
         self.code = np.zeros(n, np.int64)
-        self.action = np.zeros((n, 4))
+        self._parity = 0
+        self._bind_views()
+        # servos: one parameter row for all rows (the aircraft's), a state per row
+        self.servo_par[:] = servo_row
+        self._dt[0] = cfg.dt
         self.steps = np.zeros(n, np.int64)
         self.trim_actions = np.zeros((n, 4), np.float32)
         self.trims: list[TrimResult | None] = [None] * n
@@ -211,13 +214,34 @@ class SimCore:
         self._failure = task.engine_failure_slots
         self.failure_step = np.full(n, -1, np.int64)
         self.failure_engines = np.zeros(n)
-        # the step kernel's arguments, built once for each way round of x and x_next (they swap
-        # every step): a step passes a ready tuple instead of reading 18 attributes
-        tail = (self.aux, self.obs, self.reward, self.terms, self.code, self._scratch)
-        head = (self.action, self.wind, self.prm, self.ctrl, self.servo, self.servo_par, self.servo_ideal,
-                self.task, cfg.dt, cfg.n_sub)
-        self._step_args = ((self.x,) + head + (self.x_next,) + tail, (self.x_next,) + head + (self.x,) + tail)
-        self._parity = 0
+
+    # attribute of each packed field
+    _VIEW_NAMES = {"scratch": "_scratch", "dt": "_dt"}
+
+    def _bind_views(self) -> None:
+        """The packed fields as attributes (x and x_next by the parity), and the parallel
+        kernel's arguments, built once for each way round of x and x_next: a step passes a
+        ready tuple instead of reading 18 attributes."""
+        views = packed_views(self._buf, self._layout, self._shapes)
+        for name, view in views.items():
+            setattr(self, self._VIEW_NAMES.get(name, name), view)
+        if self._parity:
+            self.x, self.x_next = self.x_next, self.x
+        if self._parallel:
+            tail = (self.aux, self.obs, self.reward, self.terms, self.code, self._scratch)
+            head = (self.action, self.wind, self.prm, self.ctrl, self.servo, self.servo_par, self.servo_ideal,
+                    self.task, self.cfg.dt, self.cfg.n_sub)
+            first, second = views["x"], views["x_next"]
+            self._step_args = ((first,) + head + (second,) + tail, (second,) + head + (first,) + tail)
+
+    def __getstate__(self) -> dict:
+        # the views are rebuilt from the buffer (pickled apart, they would come back as copies)
+        names = {self._VIEW_NAMES.get(k, k) for k in self._shapes} | {"_step_args"}
+        return {k: v for k, v in self.__dict__.items() if k not in names}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_views()
 
     def reset_row(self, i: int, rng: np.random.Generator, options: dict | None) -> None:
         """Reset row ``i`` to its trimmed initial condition (draws from ``rng`` in a fixed order)."""
@@ -274,10 +298,10 @@ class SimCore:
                 self.prm[hit, ip.OPT_ENGINES_FAILED] = self.failure_engines[hit]
         if self.field is not None:  # wind at the start of the step, held over it
             self.field.wind(-self.x[:, cv.ZD] - GROUND_ALTITUDE_M, self.wind)
-        if sticks is None:
+        if self._parallel:
             self._step_kernel(*self._step_args[self._parity])
         else:
-            bad = self._step_kernel(*self._step_args[self._parity], sticks)
+            bad = self._step_kernel(self._buf, self._layout, self.code, self._parity, sticks)
             if bad >= 0:
                 return bad
         self._parity ^= 1

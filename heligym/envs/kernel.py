@@ -6,9 +6,10 @@ the servos (``physics.actuators``, skipped when ideal) and RK4 substeps of the p
 ``reward`` and ``terminate``. ``compile_task_kernels`` makes a copy of the template whose
 globals ``observe``, ``reward`` and ``terminate`` are the task's functions, compiled serial
 (single env, no thread start-up per step) and parallel (vector env) from one source; without
-fastmath both give identical floating-point results. The serial kernel enters the template
-through ``_env_step_raw_rows``, which hands it views without reference counts. A new task
-therefore never edits this file or the physics.
+fastmath both give identical floating-point results. The serial kernel takes its arrays as
+views of one buffer (``_env_step_packed``, ``PACKED_FIELDS``) and enters the template through
+``_env_step_raw_rows``, which hands it views without reference counts. A new task therefore
+never edits this file or the physics.
 
 numba caches each binding under a name that carries a hash of the source of the task
 functions' modules, so editing a task's reward (or a helper it calls) recompiles its kernel
@@ -105,6 +106,74 @@ def _env_step_raw_rows(x, action, wind, prm, ctrl, servo, servo_par, ideal, task
     return -1
 
 
+# The single env's kernel takes its float arrays as views of one buffer: a compiled call pays
+# 50-60 ns per array argument (19 of them: 1.2 us, a sixth of a step with info="minimal").
+# ``SimCore`` lays the fields out in this order; ``layout`` holds each field's offset and up
+# to three dimensions, then the flags ``ideal`` and ``n_sub``.
+PACKED_FIELDS = ("x", "x_next", "action", "wind", "prm", "ctrl", "servo", "servo_par", "task", "aux", "obs",
+                 "reward", "terms", "scratch", "dt")
+F_X, F_X_NEXT, F_ACTION, F_WIND, F_PRM, F_CTRL, F_SERVO, F_SERVO_PAR, F_TASK, F_AUX, F_OBS, F_REWARD, F_TERMS, \
+    F_SCRATCH, F_DT = range(len(PACKED_FIELDS))
+L_IDEAL = 4 * len(PACKED_FIELDS)
+L_N_SUB = L_IDEAL + 1
+
+
+def pack_layout(shapes: dict, ideal: bool, n_sub: int) -> tuple[int, np.ndarray]:
+    """The buffer size and ``layout`` of fields ``shapes`` {name: shape}, ``PACKED_FIELDS`` order."""
+    layout = np.zeros(L_N_SUB + 1, np.int64)
+    offset = 0
+    for k, name in enumerate(PACKED_FIELDS):
+        shape = tuple(shapes[name])
+        layout[4 * k] = offset
+        layout[4 * k + 1:4 * k + 1 + len(shape)] = shape
+        offset += int(np.prod(shape))
+    layout[L_IDEAL] = int(bool(ideal))
+    layout[L_N_SUB] = int(n_sub)
+    return offset, layout
+
+
+def packed_views(buf: np.ndarray, layout: np.ndarray, shapes: dict) -> dict:
+    """{name: view of ``buf``} of the fields of ``pack_layout``."""
+    return {name: buf[layout[4 * k]:layout[4 * k] + int(np.prod(shapes[name]))].reshape(shapes[name])
+            for k, name in enumerate(PACKED_FIELDS)}
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _field1(buf, layout, k):
+    o = layout[4 * k]
+    return buf[o:o + layout[4 * k + 1]]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _field2(buf, layout, k):
+    o = layout[4 * k]
+    r, c = layout[4 * k + 1], layout[4 * k + 2]
+    return buf[o:o + r * c].reshape((r, c))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _field3(buf, layout, k):
+    o = layout[4 * k]
+    a, b, c = layout[4 * k + 1], layout[4 * k + 2], layout[4 * k + 3]
+    return buf[o:o + a * b * c].reshape((a, b, c))
+
+
+def _env_step_packed(buf, layout, code, parity, sticks=None):
+    """The serial kernel on the fields of one buffer (``PACKED_FIELDS``, ``pack_layout``);
+    ``parity`` 1: the current state is the ``x_next`` field (the two swap every step). The
+    rest as ``_env_step_raw_rows`` (bound as ``step_rows``)."""
+    x = _field2(buf, layout, F_X)
+    x_next = _field2(buf, layout, F_X_NEXT)
+    if parity:
+        x, x_next = x_next, x
+    return step_rows(x, _field2(buf, layout, F_ACTION), _field2(buf, layout, F_WIND),  # noqa: F821
+                     _field2(buf, layout, F_PRM), _field2(buf, layout, F_CTRL), _field2(buf, layout, F_SERVO),
+                     _field2(buf, layout, F_SERVO_PAR), layout[L_IDEAL] != 0, _field2(buf, layout, F_TASK),
+                     buf[layout[4 * F_DT]], layout[L_N_SUB], x_next, _field2(buf, layout, F_AUX),
+                     _field2(buf, layout, F_OBS), _field1(buf, layout, F_REWARD), _field2(buf, layout, F_TERMS), code,
+                     _field3(buf, layout, F_SCRATCH), sticks)
+
+
 def _env_observe(x, aux, task, action, obs, rew, terms):
     """Observation and reward terms at the current state of every row (after a reset)."""
     for i in range(x.shape[0]):
@@ -113,7 +182,7 @@ def _env_observe(x, aux, task, action, obs, rew, terms):
 
 
 class TaskKernels(NamedTuple):
-    step: object           # serial _env_step
+    step: object           # serial _env_step on one buffer (_env_step_packed)
     step_parallel: object  # parallel _env_step
     observe: object        # _env_observe
 
@@ -164,9 +233,9 @@ def compile_task_kernels(observe, reward, terminate) -> TaskKernels:
     fns = {"observe": observe, "reward": reward, "terminate": terminate}
     cache = all(_importable(fn.py_func.__module__) for fn in fns.values())
     body = _bind(_env_step, f"env_step_body_{stem}", fns, parallel=False, cache=cache)
+    rows = _bind(_env_step_raw_rows, f"env_step_rows_{stem}", {"step_body": body}, parallel=False, cache=cache)
     kernels = TaskKernels(
-        _bind(_env_step_raw_rows, f"env_step_{stem}", {"step_body": body}, parallel=False,
-              cache=cache),
+        _bind(_env_step_packed, f"env_step_{stem}", {"step_rows": rows}, parallel=False, cache=cache),
         _bind(_env_step, f"env_step_parallel_{stem}", fns, parallel=True, cache=cache),
         _bind(_env_observe, f"env_observe_{stem}", fns, parallel=False, cache=cache),
     )
