@@ -384,11 +384,11 @@ def env_rows(quick: bool) -> list:
         rng = np.random.default_rng(0)
         acts = rng.uniform(-1, 1, (8, nb, 4)).astype(np.float32)
         venv.step(acts[0])
-        # blocks of vector steps in turn with blocks of CartPole, the best of each (as for the
+        # 7 blocks of vector steps in turn with blocks of CartPole, the best of each (as for the
         # single env); every vector ratio takes CartPole's best block of the whole run
         reps = max(5, 40000 // nb)
         rate = 0.0
-        for _ in range(3):
+        for _ in range(7):
             t = time.perf_counter()
             for k in range(reps):
                 venv.step(acts[k % 8])
@@ -460,13 +460,15 @@ def main() -> None:
         auxs = np.empty((nb, cv.N_AUX if with_aux else 0))
         st = np.empty(nb, np.int64)
         step_batch(xs, us, ws, ps, dt, 1, xout, auxs, st)
-        reps = max(3, 20000 // nb)
+        reps = max(5, 40000 // nb)
 
         def run():
             for _ in range(reps):
                 step_batch(xs, us, ws, ps, dt, 1, xout, auxs, st)
 
-        t = _best(run, 3)
+        # best of 7 blocks of about 30 ms: the second core is shared with the host and slows for
+        # tens of milliseconds at a time
+        t = _best(run, 7)
         label = f"RK4 step_batch, N = {nb}" + (" + outputs" if with_aux else "") + (", Pitt-Peters" if pp else "")
         rows.append((label, t / reps * 1e6, "us/call", nb * reps / t))
     t = _best(lambda: heligym.trim(ac, speed_kt=0.0), 5)
