@@ -41,7 +41,8 @@ class EnvConfig:
     rotor_speed_dynamics: bool = True
     # the main-rotor inflow model: "quasi-steady" (Helisim's) or "pitt-peters" (inflow states)
     inflow: str = "quasi-steady"
-    # what a step's info holds: "full" (every documented key) or "minimal" (``MINIMAL_INFO_KEYS``)
+    # what a step's info holds: "full" (every documented key) or "minimal" (time_s,
+    # termination_reason and the task's keys; ``core.core_info``)
     info: str = "full"
     reset_noise: Mapping[str, float] = field(default_factory=dict)
     # servo values ``physics.actuators.KEYS`` (all 0: ideal): the aircraft file's, then ``actuators=``
@@ -117,7 +118,6 @@ _UNSET: Any = object()
 # ``info=``: "full" builds every documented key at every step; "minimal" keeps, after a step,
 # only what ends or times an episode (the reset's info stays full: it is built once per episode)
 INFO_LEVELS = ("full", "minimal")
-MINIMAL_INFO_KEYS = ("time_s", "termination_reason")
 
 
 def make_config(

@@ -178,7 +178,8 @@ class SimCore:
         self._observe_kernel = kernels.observe
         self.cache = TrimCache()
         # the float arrays the step kernel reads and writes, as views of one buffer (the serial
-        # kernel takes the buffer: one argument instead of 17); x and x_next swap every step
+        # kernel takes the buffer and its layout: 5 arguments instead of 19); x and x_next swap
+        # every step
         servo_row = pack_servo_row(cfg.actuators, cfg.aircraft.control_ranges, cfg.dt)
         self.servo_ideal = actuators_ideal(cfg.actuators)
         self._shapes = {
@@ -364,41 +365,39 @@ def core_info(core: SimCore, row: int | None, *, reset: bool) -> dict[str, Any]:
     task's own keys only.
     """
     task = core.cfg.task
-    if not reset and core.cfg.info == "minimal":  # config.MINIMAL_INFO_KEYS, and the task's keys
-        if row is not None:
-            info = {"time_s": int(core.steps[row]) / core.cfg.control_hz,
-                    "termination_reason": core.reasons[int(core.code[row]) + core.n_physics_codes]}
-        else:
-            info = {"time_s": core.steps / core.cfg.control_hz, "termination_reason": core.reason(core.code)}
-        if task.info is not None:
-            info.update(task.info(core.task[row:row + 1], True) if row is not None else task.info(core.task, False))
-        return info
+    # info="minimal": a step's info keeps time_s, termination_reason and the task's keys only
+    full = reset or core.cfg.info == "full"
+    info: dict[str, Any] = {}
     if row is not None:
-        # one tolist per array: python floats without a float() call per entry
-        info: dict[str, Any] = {"state": dict(zip(_STATE_AND_OUTPUT_NAMES,
-                                                  chain(_STATE_GET(core.x[row].tolist()), core.aux[row].tolist())))}
-        info["wind"] = _memo_dict(core.info_memo, ("wind", row), _WIND_NAMES, core.wind[row], _WIND_GET)
-        info["target"] = target_info(core, row)
+        if full:
+            # one tolist per array: python floats without a float() call per entry
+            info["state"] = dict(zip(_STATE_AND_OUTPUT_NAMES,
+                                     chain(_STATE_GET(core.x[row].tolist()), core.aux[row].tolist())))
+            info["wind"] = _memo_dict(core.info_memo, ("wind", row), _WIND_NAMES, core.wind[row], _WIND_GET)
+            info["target"] = target_info(core, row)
         info["time_s"] = int(core.steps[row]) / core.cfg.control_hz
         if reset:
             info["trim_action"] = core.trim_actions[row].copy()
         else:
-            info["reward_terms"] = dict(zip(task.reward_terms, core.terms[row].tolist()))
+            if full:
+                info["reward_terms"] = dict(zip(task.reward_terms, core.terms[row].tolist()))
             info["termination_reason"] = core.reasons[int(core.code[row]) + core.n_physics_codes]
         if task.info is not None:
             info.update(task.info(core.task[row:row + 1], True))
         return info
-    # each entry a row of one fresh (entries, N) copy per array: one gather instead of a
-    # strided column copy per entry (4096 rows: 320 -> 100 us)
-    info = {"state": dict(zip(_STATE_AND_OUTPUT_NAMES,
-                              chain(core.x[:, _STATE_INFO_INDEX].T.copy(), core.aux.T.copy())))}
-    info["wind"] = dict(zip(_WIND_NAMES, core.wind[:, _WIND_INDEX].T.copy()))
-    info["target"] = dict(zip(core.target_names, core.task[:, core.target_index].T.copy()))
+    if full:
+        # each entry a row of one fresh (entries, N) copy per array: one gather instead of a
+        # strided column copy per entry (4096 rows: 317 -> 257 us for the whole info)
+        info["state"] = dict(zip(_STATE_AND_OUTPUT_NAMES,
+                                 chain(core.x[:, _STATE_INFO_INDEX].T.copy(), core.aux.T.copy())))
+        info["wind"] = dict(zip(_WIND_NAMES, core.wind[:, _WIND_INDEX].T.copy()))
+        info["target"] = dict(zip(core.target_names, core.task[:, core.target_index].T.copy()))
     info["time_s"] = core.steps / core.cfg.control_hz
     if reset:
         info["trim_action"] = core.trim_actions.copy()
     else:
-        info["reward_terms"] = dict(zip(task.reward_terms, core.terms.T.copy()))
+        if full:
+            info["reward_terms"] = dict(zip(task.reward_terms, core.terms.T.copy()))
         info["termination_reason"] = core.reason(core.code)
     if task.info is not None:
         info.update(task.info(core.task, False))

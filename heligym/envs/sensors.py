@@ -378,6 +378,7 @@ class SensorModel:
         self._k = 0
         self._err = np.zeros(len(sensed))
         self._no_draws = np.zeros(0)
+        self._constants: tuple | None = None
         self.low = np.ascontiguousarray(self.low)
         self.high = np.ascontiguousarray(self.high)
 
@@ -405,9 +406,13 @@ class SensorModel:
         return out.astype(np.asarray(obs_true).dtype)
 
     def constants(self) -> tuple:
-        """The suite's arrays and flags in ``_sense_row``'s order (after its state arguments)."""
-        return (self._sigma, self._walk, self._idx, self._scale, self._res, self._res_safe, self.low, self.high,
-                self._pair_s, self._pair_c, self._quantize, self.latency_steps, self.hold_steps, self._timed)
+        """The suite's arrays and flags in ``_sense_row``'s order (after its state arguments),
+        made once: they are fixed by the configuration."""
+        if self._constants is None:
+            self._constants = (self._sigma, self._walk, self._idx, self._scale, self._res, self._res_safe, self.low,
+                               self.high, self._pair_s, self._pair_c, self._quantize, self.latency_steps,
+                               self.hold_steps, self._timed)
+        return self._constants
 
     def info(self) -> dict[str, Any]:
         """``{"bias": {name: bias}}``: the bias in the sample taken at the last step (SI, rad) of
