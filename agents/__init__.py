@@ -119,8 +119,31 @@ def check_fit(name: str, env) -> None:
                              "[landing_gear]")
 
 
+#: Env keywords that say what an action means (docs/control.md): a learned policy flies only an
+#: env with the values it was trained with (its ``train.json``; absent there: the env default).
+ACTION_KEYWORDS: dict[str, Any] = {"control": "sticks", "height_hold": False, "heading_hold": False}
+
+
+def policy_action_keywords(record: dict | None) -> dict[str, Any]:
+    """The ``ACTION_KEYWORDS`` a learned policy was trained with, from its ``train.json`` record
+    (defaults where the record names none)."""
+    kw = dict((record or {}).get("env_kwargs") or {})
+    return {k: kw.get(k, default) for k, default in ACTION_KEYWORDS.items()}
+
+
 def _check_policy_fit(name: str, agent, env) -> None:
-    """A learned policy must see the observation it was trained on: same shape."""
+    """A learned policy must see the observation it was trained on (same shape) and fly the
+    response type it was trained on (``control=`` and the holds, ``ACTION_KEYWORDS``)."""
+    cfg = getattr(getattr(env, "unwrapped", env), "config", None)
+    trained_kw = getattr(agent, "trained_env_kwargs", None)
+    if cfg is not None and trained_kw is not None:
+        want_kw = policy_action_keywords({"env_kwargs": trained_kw})
+        have_kw = {k: getattr(cfg, k, d) for k, d in ACTION_KEYWORDS.items()}
+        if want_kw != have_kw:
+            diff = ", ".join(f"{k}={want_kw[k]!r}" for k in ACTION_KEYWORDS if want_kw[k] != have_kw[k])
+            got = ", ".join(f"{k}={have_kw[k]!r}" for k in ACTION_KEYWORDS if want_kw[k] != have_kw[k])
+            raise ValueError(f"agent={name!r} was trained with {diff} (its actions mean that); "
+                             f"{_env_label(env)} was made with {got}: make the env with {diff}")
     model = getattr(agent, "model", None)
     space = getattr(env, "single_observation_space", None) or getattr(env, "observation_space", None)
     want = getattr(getattr(model, "observation_space", None), "shape", None)

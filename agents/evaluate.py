@@ -403,6 +403,21 @@ def training_record(agent: str) -> dict | None:
     return None
 
 
+def with_policy_action_keywords(agent: str, env_kwargs: dict) -> dict:
+    """``env_kwargs`` with a learned policy's response type (``control=`` and the holds its
+    ``train.json`` names) filled in where not given, so that a policy trained over ACAH is flown
+    over ACAH; given values are kept (``make_agent`` refuses a mismatch with a message)."""
+    from . import AGENTS, policy_action_keywords
+
+    if agent in AGENTS:
+        return dict(env_kwargs)
+    rec = training_record(agent)
+    if rec is None:
+        return dict(env_kwargs)
+    trained = policy_action_keywords(rec)
+    return {**{k: v for k, v in trained.items() if k not in env_kwargs}, **env_kwargs}
+
+
 def evaluate(agent: str, env_id: str, episodes: int = 5, seed: int = 0, video_dir: str | None = None,
              settle_s: float = SETTLE_S, **env_kwargs) -> dict:
     """Mean and spread of the episode metrics of ``agent`` on ``env_id`` (seeds seed..seed+N-1),
@@ -415,6 +430,7 @@ def evaluate(agent: str, env_id: str, episodes: int = 5, seed: int = 0, video_di
         raise ValueError(f"seed={seed!r} must be a non-negative integer")
     if not (isinstance(settle_s, (int, float)) and math.isfinite(settle_s) and settle_s >= 0):
         raise ValueError(f"settle_s={settle_s!r} must be a non-negative number of seconds")
+    env_kwargs = with_policy_action_keywords(agent, env_kwargs)
     noise_source = "given"
     if "reset_noise" not in env_kwargs or env_kwargs["reset_noise"] is None:
         env_kwargs["reset_noise"], noise_source = default_reset_noise(

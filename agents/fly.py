@@ -22,7 +22,7 @@ import heligym  # noqa: F401  (registers the environments)
 from heligym.physics.units import FT_TO_M, KT_TO_MPS
 
 from . import make_agent
-from .evaluate import TOUCHDOWN_KINDS, Trace, make_eval_env, record
+from .evaluate import TOUCHDOWN_KINDS, Trace, make_eval_env, record, with_policy_action_keywords
 
 
 @dataclass
@@ -414,8 +414,11 @@ def fly(agent: str, env_id: str = "heligym/Hover-v0", seconds: float | None = No
 
     ``seconds=None``: the env id's own episode length (30 s for the tracking envs, 60 s for
     HoverMTE, AccelDecel and Landing, 90 s for Waypoint, 120 s for Autorotation-v0).
-    ``render="human"`` shows it in a window; ``video_dir`` records an MP4 there (moviepy).
+    ``render="human"`` shows it in a window; ``video_dir`` records an MP4 there (moviepy). A
+    learned policy is flown over the response type it was trained on (its ``train.json``'s
+    ``control=`` and holds) unless ``env_kwargs`` names one.
     """
+    env_kwargs = with_policy_action_keywords(agent, env_kwargs)
     if seconds is not None:
         env_kwargs["max_episode_seconds"] = seconds
     if video_dir is not None:

@@ -7,6 +7,10 @@ The ``infos`` list and its dicts are made once and reused step after step (only 
 ended fill theirs, and are emptied at the next step): a step allocates no Python object per
 row. Copy an ``infos`` entry to keep it past the next step (stable-baselines3's own wrappers
 copy before they add keys).
+
+``shaping=(phi, gamma)``: the training reward gets the potential-based term
+``gamma * phi(s') - phi(s)`` (``agents.shaping``; ``phi`` of the final observation at an
+episode's end).
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ import heligym  # noqa: F401  (registers the environments)
 class HeligymSB3VecEnv(VecEnv):
     """``HeligymSB3VecEnv("heligym/Hover-v0", num_envs=64, seed=0, **env_kwargs)``."""
 
-    def __init__(self, env_id: str, num_envs: int, seed: int | None = None, **env_kwargs: Any) -> None:
+    def __init__(self, env_id: str, num_envs: int, seed: int | None = None, shaping=None, **env_kwargs: Any) -> None:
         self.venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point",
                                  autoreset_mode="SameStep", **env_kwargs)
         base = self.venv.unwrapped if hasattr(self.venv, "unwrapped") else self.venv
@@ -33,10 +37,14 @@ class HeligymSB3VecEnv(VecEnv):
         self._actions: np.ndarray | None = None
         self._infos: list[dict] = [{} for _ in range(num_envs)]
         self._filled = np.zeros(0, np.int64)  # the rows whose info dict holds entries
+        self._shaping = shaping
+        self._phi: np.ndarray | None = None  # potential of the current observations
 
     def reset(self) -> np.ndarray:
         obs, _ = self.venv.reset(seed=self._seed)
         self._seed = None  # seed only the first reset, as SB3 does
+        if self._shaping is not None:
+            self._phi = self._shaping[0](obs)
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -57,6 +65,14 @@ class HeligymSB3VecEnv(VecEnv):
                 infos[i]["TimeLimit.truncated"] = bool(trunc[i] and not term[i])
                 infos[i]["termination_reason"] = reasons[i]
         self._filled = ended
+        if self._shaping is not None:
+            phi_fn, gamma = self._shaping
+            phi_now = phi_fn(obs)
+            phi_next = phi_now.copy()
+            if ended.size and "final_obs" in info:
+                phi_next[ended] = phi_fn(np.stack([info["final_obs"][i] for i in ended]))
+            rew = rew + gamma * phi_next - self._phi
+            self._phi = phi_now
         return obs, rew.astype(np.float32), dones, infos
 
     def seed(self, seed: int | None = None):

@@ -22,6 +22,7 @@ entries from scratch.
 from __future__ import annotations
 
 import json
+import re
 import sys
 import time
 from importlib import resources
@@ -69,12 +70,21 @@ def train(algo: str, env_id: str, total_timesteps: int, seed: int = 0, out_dir: 
     init_stats_count = float(hp.pop("init_stats_count", 1e5))
     init_zero_inputs = tuple(hp.pop("init_zero_inputs", ()))
     init_value_steps = int(hp.pop("init_value_steps", 0))
+    shaping_name = hp.pop("reward_shaping", None)
     env_kwargs = {**hp.pop("env_kwargs", {}), **(env_kwargs or {})}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     # VecMonitor: episode returns and lengths for the logs and the evaluation callback (SB3 warns
     # without it); it changes no observation or reward
-    venv = VecMonitor(HeligymSB3VecEnv(env_id, num_envs=n_envs, seed=seed, **env_kwargs))
+    shaping = None
+    if shaping_name is not None:  # the training env only (agents.shaping); evaluation sees the env's reward
+        from .shaping import potential
+
+        # gamma 1: the terms telescope to Phi(s_T) - Phi(s_0) on every episode, whatever its end;
+        # with the learner's gamma < 1 a negative potential pays (1 - gamma) |Phi| per step for
+        # standing still far away (0.3 per step at 60 units, gamma 0.995: PPO flew away from the pad)
+        shaping = (potential(shaping_name, env_id), 1.0)
+    venv = VecMonitor(HeligymSB3VecEnv(env_id, num_envs=n_envs, seed=seed, shaping=shaping, **env_kwargs))
     eval_env = VecMonitor(HeligymSB3VecEnv(env_id, num_envs=4, seed=seed + 10_000, **env_kwargs))
     if normalize:
         venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
@@ -97,6 +107,13 @@ def train(algo: str, env_id: str, total_timesteps: int, seed: int = 0, out_dir: 
                      best_model_save_path=str(out / "best"), log_path=str(out / "eval"), deterministic=True, verbose=0,
                      callback_on_new_best=_save_stats_callback(out / "best") if normalize else None),
     ]
+    # the record is written at the start too (without the wall time), so that the best model and the
+    # checkpoints of a run still training are flown with their env keywords (control=: what the
+    # actions mean; agents.evaluate.with_policy_action_keywords)
+    (out / "train.json").write_text(json.dumps(
+        {"algo": algo, "env": env_id, "seed": seed, "total_timesteps": total_timesteps, "n_envs": n_envs,
+         "env_kwargs": env_kwargs, "in_progress": True,
+         "hyperparameters": load_hyperparams(algo, env_id, hyperparams)}, indent=1))
     t0 = time.perf_counter()
     if init_from is not None and init_value_steps > 0:
         # value warm-up: the copied critic learns the new task's returns before the policy moves
@@ -207,10 +224,15 @@ def _save_stats_callback(folder: Path):
     return SaveStats()
 
 
+CHECKPOINT_RE = re.compile(r"^rl_model_(\d+)_steps\.zip$")  # SB3 CheckpointCallback's names (OUT/checkpoints)
+
+
 def model_files(path: str) -> tuple[Path, Path | None, dict]:
     """(model zip, VecNormalize statistics or None, train.json contents) of a saved model: a
     directory with ``model.zip`` (``heligym train``'s OUT) or ``best_model.zip`` (OUT/best), or a
-    zip; statistics and ``train.json`` beside the zip, else in the run's folder above it."""
+    zip; statistics and ``train.json`` beside the zip, else in the run's folder above it. A
+    checkpoint (``OUT/checkpoints/rl_model_N_steps.zip``) takes its own statistics
+    (``rl_model_vecnormalize_N_steps.pkl``) and the run's ``train.json``."""
     p = Path(path)
     if p.is_dir():
         model_file = next((p / n for n in ("model.zip", "best_model.zip") if (p / n).is_file()), p / "model.zip")
@@ -225,6 +247,10 @@ def model_files(path: str) -> tuple[Path, Path | None, dict]:
             meta = json.loads((f / "train.json").read_text())
             break
     stats = model_file.parent / "vecnormalize.pkl"
+    ck = CHECKPOINT_RE.match(model_file.name)
+    if ck is not None:  # a checkpoint of a run (RUN/checkpoints): its own statistics beside it
+        stats = model_file.parent / f"rl_model_vecnormalize_{ck.group(1)}_steps.pkl"
+        return model_file, (stats if stats.is_file() else None), meta
     if not stats.is_file():  # a best model saved before its statistics were: the run's final ones
         up = model_file.parent.parent / "vecnormalize.pkl"
         stats = up if model_file.name == "best_model.zip" and up.is_file() else None
@@ -233,13 +259,17 @@ def model_files(path: str) -> tuple[Path, Path | None, dict]:
 
 class SB3Agent:
     """A saved SB3 model (``model.zip`` + optional ``vecnormalize.pkl``) as a heligym agent;
-    ``trained_on``: the env id of its ``train.json`` (None if unknown)."""
+    ``trained_on``: the env id of its ``train.json`` (None if unknown); ``trained_env_kwargs``:
+    its env keywords (``control=`` and the holds among them: what the policy's actions mean)."""
 
     def __init__(self, env, path: str) -> None:
         from stable_baselines3 import PPO, SAC
 
         model_file, stats, meta = model_files(path)
         self.trained_on = meta.get("env")
+        # None without a train.json (a model saved elsewhere): nothing to check against; a record
+        # without env_kwargs trained on the env's defaults (raw sticks)
+        self.trained_env_kwargs = dict(meta.get("env_kwargs") or {}) if meta else None
         cls = SAC if meta.get("algo") == "sac" else PPO
         self.model = cls.load(model_file, device="cpu")
         self._norm = None
@@ -343,7 +373,7 @@ def zoo_hyperparams(algo: str) -> dict[str, dict[str, Any]]:
     for env_id, hp in table.items():
         hp = dict(hp)
         # heligym's warm start: no Zoo equivalent
-        for k in ("init_from", "init_stats_count", "init_zero_inputs", "init_value_steps"):
+        for k in ("init_from", "init_stats_count", "init_zero_inputs", "init_value_steps", "reward_shaping"):
             hp.pop(k, None)
         d: dict[str, Any] = {"policy": "MlpPolicy", "n_timesteps": 1_000_000}
         pk = hp.pop("policy_kwargs", None)

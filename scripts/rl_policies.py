@@ -5,6 +5,8 @@ Usage::
 
     python scripts/rl_policies.py eval runs/ppo-forward/seed_0 [RUN ...] [--episodes 20]
     python scripts/rl_policies.py ship runs/ppo-forward/seed_0 ppo-forward [--best]
+    python scripts/rl_policies.py ship RUN ppo-waypoint --checkpoint N --hyperparams FILE [--stage CMD ...]
+    python scripts/rl_policies.py scan RUN [--episodes 10] [--every 1] [--first 0]   # every checkpoint
     python scripts/rl_policies.py record ppo-hover [--seeds-from runs/ppo-hover]   # re-evaluate a shipped one
     python scripts/rl_policies.py rows [--episodes 20]      # the learned rows (markdown) on stdout
 
@@ -86,10 +88,34 @@ def eval_run(run: Path, episodes: int = 20, which: tuple[str, ...] = ("final", "
     return out
 
 
-def reproduce_command(meta: dict, run: Path) -> str:
+def scan(run: Path, episodes: int = 10, every: int = 1, first: int = 0) -> list[dict]:
+    """Evaluate the run's checkpoints (``RUN/checkpoints/rl_model_N_steps.zip``, every ``every``-th
+    from step ``first``) on the env's defaults, seeds 0..N-1 (the training's 4-episode evaluation
+    picks ``best`` by chance: Waypoint-v0's best of 3331 flew 6 of 10 courses, the checkpoint
+    after it 7); writes and returns ``RUN/scan<N>.json``."""
+    from agents.evaluate import evaluate, task_score
+    from agents.train import CHECKPOINT_RE
+
+    meta = json.loads((run / "train.json").read_text())
+    kw = {"aircraft": meta["env_kwargs"]["aircraft"]} if "aircraft" in meta.get("env_kwargs", {}) else {}
+    cks = sorted((int(m.group(1)), f) for f in (run / "checkpoints").glob("rl_model_*_steps.zip")
+                 if (m := CHECKPOINT_RE.match(f.name)))
+    out = []
+    for steps, f in [c for c in cks if c[0] >= first][::every]:
+        res = evaluate(str(f), meta["env"], episodes=episodes, seed=0, **kw)
+        succ = int(sum(bool(e["success"]) for e in res["episode_results"]))
+        out.append({"steps": steps, "successes": succ, "return_mean": round(res["return"], 2),
+                    "task_score": task_score(res)})
+        print(f"{run} {steps}: {succ}/{episodes} success, return {res['return']:.1f}, {task_score(res)}", flush=True)
+    (run / f"scan{episodes}.json").write_text(json.dumps(out, indent=1) + "\n")
+    return out
+
+
+def reproduce_command(meta: dict, run: Path, hyperparams: str | None = None) -> str:
     ac = f" --aircraft {meta['env_kwargs']['aircraft']}" if "aircraft" in meta.get("env_kwargs", {}) else ""
+    hp = f" --hyperparams {hyperparams}" if hyperparams else ""
     return (f"heligym train {meta['algo']} {meta['env']} --timesteps {meta['total_timesteps']} --seed {meta['seed']}"
-            f"{ac} --out {run.relative_to(ROOT) if run.is_absolute() else run}")
+            f"{ac}{hp} --out {run.relative_to(ROOT) if run.is_absolute() else run}")
 
 
 def seed_table(run: Path, episodes: int = 20) -> list[dict]:
@@ -108,27 +134,46 @@ def seed_table(run: Path, episodes: int = 20) -> list[dict]:
     return rows
 
 
-def ship(run: Path, name: str, best: bool = False, episodes: int = 20, note: str = "") -> Path:
+def ship(run: Path, name: str, best: bool = False, episodes: int = 20, note: str = "",
+         checkpoint: int | None = None, stages: list[str] | None = None, hyperparams: str | None = None) -> Path:
+    """``checkpoint``: ship the run's checkpoint at that step instead of its final model;
+    ``stages``: the commands of the curriculum's earlier stages (run before ``reproduce``)."""
+    from agents.evaluate import evaluate
+
     meta = json.loads((run / "train.json").read_text())
-    ev_file = run / f"eval{episodes}.json"
-    ev = json.loads(ev_file.read_text()) if ev_file.is_file() else eval_run(run, episodes)
-    which = "best" if best else "final"
     dest = ROOT / "agents" / "pretrained" / name
     dest.mkdir(parents=True, exist_ok=True)
-    src = run / "best" if best else run
-    shutil.copyfile(src / ("best_model.zip" if best else "model.zip"), dest / "model.zip")
-    shutil.copyfile(src / "vecnormalize.pkl", dest / "vecnormalize.pkl")
     rel = run.relative_to(ROOT) if run.is_absolute() else run
+    hp_file = hyperparams or f"agents/hyperparams/{meta['algo']}.toml"
+    if checkpoint is not None:
+        ck = run / "checkpoints"
+        shutil.copyfile(ck / f"rl_model_{checkpoint}_steps.zip", dest / "model.zip")
+        shutil.copyfile(ck / f"rl_model_vecnormalize_{checkpoint}_steps.pkl", dest / "vecnormalize.pkl")
+        kw = {"aircraft": meta["env_kwargs"]["aircraft"]} if "aircraft" in meta.get("env_kwargs", {}) else {}
+        res = evaluate(str(ck / f"rl_model_{checkpoint}_steps.zip"), meta["env"], episodes=episodes, seed=0, **kw)
+        ev = {"checkpoint": _summary(res)}
+        which = "checkpoint"
+        model = f"the run's checkpoint at {checkpoint} steps ({rel}/checkpoints/rl_model_{checkpoint}_steps.zip)"
+    else:
+        ev_file = run / f"eval{episodes}.json"
+        ev = json.loads(ev_file.read_text()) if ev_file.is_file() else eval_run(run, episodes)
+        which = "best" if best else "final"
+        src = run / "best" if best else run
+        shutil.copyfile(src / ("best_model.zip" if best else "model.zip"), dest / "model.zip")
+        shutil.copyfile(src / "vecnormalize.pkl", dest / "vecnormalize.pkl")
+        model = (f"the run's best evaluated checkpoint ({rel}/best, {ev['best'].get('steps')} steps)" if best
+                 else f"the run's final model ({rel}/model.zip)")
     rec = {"algo": meta["algo"], "env": meta["env"], "seed": meta["seed"], "total_timesteps": meta["total_timesteps"],
            "n_envs": meta["n_envs"],
-           "hyperparameters": f"agents/hyperparams/{meta['algo']}.toml [\"{meta['env']}\"]",
-           "env_kwargs": meta["env_kwargs"], "reproduce": reproduce_command(meta, rel),
-           "model": (f"the run's best evaluated checkpoint ({rel}/best, {ev['best'].get('steps')} steps)" if best
-                     else f"the run's final model ({rel}/model.zip)"),
+           "hyperparameters": f"{hp_file} [\"{meta['env']}\"]",
+           "env_kwargs": meta["env_kwargs"], "reproduce": reproduce_command(meta, rel, hyperparams),
+           "model": model,
            "wall_clock_s": round(meta["wall_clock_s"], 1),
            "machine": "the 2-core development machine, shared with other work (wall time under that load)",
            "evaluation": dict(ev[which], command=f"heligym eval {name} {meta['env']} --episodes {episodes}"),
            "seeds": seed_table(run, episodes)}
+    if stages:
+        rec["curriculum"] = list(stages) + [rec["reproduce"]]
     if note:
         rec["note"] = note
     (dest / "train.json").write_text(json.dumps(rec, indent=1) + "\n")
@@ -199,6 +244,14 @@ def main() -> None:
     s.add_argument("--best", action="store_true")
     s.add_argument("--episodes", type=int, default=20)
     s.add_argument("--note", default="")
+    s.add_argument("--checkpoint", type=int, default=None, help="ship the checkpoint at this step")
+    s.add_argument("--stage", action="append", default=[], help="an earlier curriculum stage's command (repeat)")
+    s.add_argument("--hyperparams", default=None, help="its hyperparameter file (default: ALGO.toml)")
+    k = sub.add_parser("scan")
+    k.add_argument("run")
+    k.add_argument("--episodes", type=int, default=10)
+    k.add_argument("--every", type=int, default=1)
+    k.add_argument("--first", type=int, default=0)
     c = sub.add_parser("record")
     c.add_argument("name")
     c.add_argument("--episodes", type=int, default=20)
@@ -212,7 +265,10 @@ def main() -> None:
         for run in args.runs:
             eval_run(Path(run), args.episodes, which)
     elif args.cmd == "ship":
-        ship(Path(args.run), args.name, best=args.best, episodes=args.episodes, note=args.note)
+        ship(Path(args.run), args.name, best=args.best, episodes=args.episodes, note=args.note,
+             checkpoint=args.checkpoint, stages=args.stage, hyperparams=args.hyperparams)
+    elif args.cmd == "scan":
+        scan(Path(args.run), args.episodes, args.every, args.first)
     elif args.cmd == "record":
         record(args.name, args.episodes, args.seeds_from, args.note)
     else:

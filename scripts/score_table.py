@@ -185,7 +185,7 @@ def main() -> None:
 
 # sections of the table's file written by other scripts (their own commands in their text), kept
 # as they are when the table is regenerated
-KEPT_SECTIONS = ("## RL over a stabilized aircraft",)
+KEPT_SECTIONS = ("## RL over a stabilized aircraft", "## RL on the mission tasks")
 
 
 def kept_sections(path: Path) -> list[str]:

@@ -12,11 +12,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 # circles not yet removed, each with its owner's change (remove the entry with it)
-KNOWN = {
-    # physics.dynamics re-exports the integrator's kernels (heligym.dynamics.step, the README's
-    # path) by a lazy import while the integrator imports dynamics.derivative
-    frozenset({"heligym.physics.dynamics", "heligym.physics.integrator"}),
-}
+KNOWN: set[frozenset[str]] = set()  # none left: every circle of issue 25 has a home one way round
 
 
 def _modules() -> dict[str, Path]:

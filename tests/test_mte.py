@@ -81,7 +81,7 @@ def test_module_constants_are_the_reference_numbers(ref):
 @pytest.mark.parametrize("env_id", IDS)
 def test_gymnasium_env_checker_passes(env_id):
     """gymnasium.utils.env_checker.check_env raises nothing on each single env (spaces, reset
-    seeding determinism, step determinism, obs in the 26/26/25-dim Box)."""
+    seeding determinism, step determinism, obs in the 26/26/28-dim Box)."""
     env = gym.make(env_id).unwrapped
     check_env(env, skip_render_check=True)
     assert env.observation_space.shape == (TASKS[env_id].n_obs,)
@@ -267,6 +267,26 @@ def test_termination_reasons_at_constructed_states():
             assert reason(mte.WAYPOINT, at_k, aux, row) == ""
     assert reason(mte.WAYPOINT, at_k, aux, row) == "course_complete"
     assert mte.waypoint_progress(at_k, row) == 1.0
+
+
+def test_waypoint_observation_shows_the_next_leg():
+    """``sin_next_turn``, ``cos_next_turn``, ``next_speed/10``: at the start the course change from
+    leg 0 to leg 1 (the table's headings) and leg 1's speed; after the second capture the last
+    leg's: no turn (0, 1) and its own speed."""
+    row, x0, aux = _row_and_state("heligym/Waypoint-v0")
+    wp = row[mte.W_TABLE:mte.W_TABLE + 15].reshape(3, 5)
+    names = mte.WAYPOINT.obs_names
+    i = names.index("sin_next_turn")
+    assert names[i:i + 3] == ("sin_next_turn", "cos_next_turn", "next_speed/10")
+    obs = _observe(mte.WAYPOINT, x0, aux, row)
+    assert obs[i] == pytest.approx(math.sin(wp[1, 3] - wp[0, 3]), abs=1e-12)
+    assert obs[i + 1] == pytest.approx(math.cos(wp[1, 3] - wp[0, 3]), abs=1e-12)
+    assert obs[i + 2] == pytest.approx(wp[1, 4] / 10.0, abs=1e-12)
+    for k in range(2):
+        at_k = _at(x0, north=wp[k, 0] - x0[cv.XN], east=wp[k, 1] - x0[cv.YE], down=wp[k, 2] - x0[cv.ZD])
+        obs = _observe(mte.WAYPOINT, at_k, aux, row)
+    assert row[mte.W_IDX] == 2
+    assert (obs[i], obs[i + 1]) == (0.0, 1.0) and obs[i + 2] == pytest.approx(wp[2, 4] / 10.0, abs=1e-12)
 
 
 # ---------------------------------------------------------------------------------------------

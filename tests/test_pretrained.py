@@ -103,3 +103,50 @@ def test_warm_start_copies_the_source_policy(tmp_path):
     obs[:, 23:] = 5.0
     a_new2, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
     np.testing.assert_allclose(a_new2, a_src, atol=1e-6)
+
+
+def test_policy_is_refused_over_another_response_type():
+    """``ppo-hover`` learned raw sticks: over ACAH its actions would mean attitudes, so it is
+    refused with the keyword and both values named."""
+    with pytest.raises(ValueError, match=r"agent='ppo-hover' was trained with control='sticks'.*"
+                                         r"made with control='acah'"):
+        make_agent("ppo-hover", gym.make("heligym/Hover-v0", control="acah"))
+
+
+def test_policy_is_flown_over_its_own_response_type(tmp_path):
+    """A policy whose train.json names ``control="acah"`` and the holds is flown over them by
+    ``evaluate`` when the caller names none, and refused over raw sticks."""
+    import shutil
+
+    src = resources.files("agents").joinpath(PRETRAINED["ppo-hover"])
+    for f in ("model.zip", "vecnormalize.pkl"):
+        shutil.copy(str(src.joinpath(f)), tmp_path / f)
+    meta = json.loads(src.joinpath("train.json").read_text())
+    meta["env_kwargs"] = {**(meta.get("env_kwargs") or {}), "control": "acah", "height_hold": True}
+    (tmp_path / "train.json").write_text(json.dumps(meta))
+    res = evaluate(str(tmp_path), "heligym/Hover-v0", episodes=1, max_episode_seconds=1.0)
+    assert res["env_kwargs"]["control"] == "acah" and res["env_kwargs"]["height_hold"] is True
+    assert res["env_kwargs"]["heading_hold"] is False
+    with pytest.raises(ValueError, match=r"control='acah', height_hold=True"):
+        make_agent(str(tmp_path), gym.make("heligym/Hover-v0"))
+
+
+def test_a_checkpoint_is_flown_with_its_own_statistics_and_the_runs_record(tmp_path):
+    """``RUN/checkpoints/rl_model_N_steps.zip`` (stable-baselines3's CheckpointCallback names):
+    its statistics are ``rl_model_vecnormalize_N_steps.pkl`` beside it, its record the run's
+    ``train.json``; a policy so named flies its env."""
+    import shutil
+
+    from agents.train import model_files
+
+    src = resources.files("agents").joinpath(PRETRAINED["ppo-hover"])
+    ck = tmp_path / "checkpoints"
+    ck.mkdir()
+    shutil.copy(str(src.joinpath("model.zip")), ck / "rl_model_4096_steps.zip")
+    shutil.copy(str(src.joinpath("vecnormalize.pkl")), ck / "rl_model_vecnormalize_4096_steps.pkl")
+    shutil.copy(str(src.joinpath("train.json")), tmp_path / "train.json")
+    model, stats, meta = model_files(str(ck / "rl_model_4096_steps.zip"))
+    assert stats == ck / "rl_model_vecnormalize_4096_steps.pkl" and meta["env"] == "heligym/Hover-v0"
+    res = evaluate(str(ck / "rl_model_4096_steps.zip"), "heligym/Hover-v0", episodes=1, seed=0)
+    ref = evaluate("ppo-hover", "heligym/Hover-v0", episodes=1, seed=0)
+    assert res["return"] == ref["return"]  # the same policy and statistics: the same episode

@@ -1,8 +1,8 @@
-"""Fixed-step classical RK4 integration of ``dynamics.derivative``: one aircraft or a batch.
+"""Fixed-step classical RK4 integration of ``state_derivative.derivative``: one aircraft or a batch.
 
 One implementation serves a single aircraft and a batch: ``step_batch`` is a ``prange`` loop
 that calls ``step_into`` on each row, so a row of a batch equals the single run bit for bit.
-A step whose result is non-finite or beyond physical bounds (``dynamics.check_state``) stops
+A step whose result is non-finite or beyond physical bounds (``state_derivative.check_state``) stops
 and keeps the last good state, so a diverged state is never returned.
 """
 
@@ -14,7 +14,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic, overload
 
 from . import conventions as cv
-from .dynamics import check_state, derivative
+from .state_derivative import check_state, derivative
 
 # scratch rows used by one RK4 step: k1..k4, the trial state, and an output buffer
 N_WORK = 6
@@ -167,7 +167,7 @@ def compile_notice() -> None:
     import os
     import sys
 
-    from .dynamics import derivative
+    from .state_derivative import derivative
 
     try:
         index = derivative._cache._cache_file._index_path  # numba's cache index of the model

@@ -65,7 +65,9 @@ N_WAYPOINT = W_BONUS_S + 1
 WAYPOINT_TERMS = ("progress", "track", "speed", "heading", "rates")
 WAYPOINT_REASONS = COMMON_REASONS + ("waypoint_missed", "course_complete")
 MISSED, COMPLETE = 4, 5
-WAYPOINT_OBS_NAMES = BASE_OBS_NAMES + ("to_go/100", "progress")
+# the next leg as seen from the current one (turn anticipation; the last waypoint: no turn, the
+# current leg's speed): the course change at the current waypoint, and the next leg's speed
+WAYPOINT_OBS_NAMES = BASE_OBS_NAMES + ("to_go/100", "progress", "sin_next_turn", "cos_next_turn", "next_speed/10")
 
 
 @njit(cache=True, error_model="numpy")
@@ -111,11 +113,21 @@ def waypoint_progress(x, row):
 @njit(cache=True, error_model="numpy")
 def waypoint_observe(x, aux, row, action, obs):
     """Tracking observation of the current waypoint (its leg heading and speed), plus distance
-    to go and progress; advances the memory (capture)."""
+    to go, progress and the next leg (the turn at the current waypoint, sin and cos, and the
+    next leg's speed); advances the memory (capture)."""
     _waypoint_advance(x, row)
     _base_observe(x, aux, row, action, obs)
     obs[23] = row[W_TOGO] / 100.0
     obs[24] = waypoint_progress(x, row)
+    k = int(row[W_IDX])
+    turn, speed = 0.0, row[C_SPEED]
+    if k + 1 < int(row[W_N]):
+        nxt = W_TABLE + 5 * (k + 1)
+        turn = row[nxt + 3] - row[C_PSI]
+        speed = row[nxt + 4]
+    obs[25] = math.sin(turn)
+    obs[26] = math.cos(turn)
+    obs[27] = speed / 10.0
     _clip_obs(obs)
 
 
