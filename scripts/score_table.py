@@ -104,11 +104,17 @@ def learned_rows(episodes: int, learned=(), shipped: bool = True) -> list[str]:
 
 def learning_curve_section(curves_dir: str | None) -> list[str]:
     """The learning curves (RL side): one PNG per env (mean and spread over seeds), linked here.
-    Fills in the PNGs found in ``curves_dir`` (``<env>.png``); the plots are the RL side's."""
+    Fills in the PNGs found in ``curves_dir`` (``learning_<task>.png``, scripts/learning_curves.py)."""
     lines = ["## Learning curves", ""]
-    pngs = sorted(Path(curves_dir).glob("*.png")) if curves_dir else []
+    pngs = sorted(Path(curves_dir).glob("learning_*.png")) if curves_dir else []  # scripts/learning_curves.py's names
     if not pngs:
         return lines + ["None yet (the RL side adds one PNG per env: return over steps, mean and spread over seeds)."]
+    lines += ["`python scripts/learning_curves.py --runs DIR` over the runs (data in `docs/learning_curves.json`, "
+              "`--from-json` redraws). Each curve is the training's periodic evaluation, 4 deterministic episodes "
+              "with that run's own env settings (control, reward scales and weights), so its returns compare "
+              "along the curve, not between envs. ForwardFlight-v0 is the shipped `ppo-forward`'s run; the "
+              "HoverMTE-v0, Waypoint-v0 and Landing-v0 curves are attempts that miss their criterion (the "
+              "section on the mission tasks below). One seed each.", ""]
     for p in pngs:
         rel = p.resolve().relative_to((ROOT / "docs").resolve()) if (ROOT / "docs") in p.resolve().parents else p
         lines += [f"![{p.stem}]({rel})", ""]
