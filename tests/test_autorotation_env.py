@@ -31,6 +31,7 @@ def test_gymnasium_and_sb3_checkers_pass():
         sb3.check_env(gym.make(ID, failure_time_s=0.2, max_episode_seconds=2.0), warn=True)
 
 
+@pytest.mark.slow  # compiles the autorotation vector kernel, no other fast test uses (about 10 s cold)
 def test_vector_rows_equal_single_runs_with_drawn_failure_times():
     """Sub-env i equals a single env seeded seed + i bit for bit, through failures drawn per row
     (0.1-0.6 s) and autoresets (1 s episodes)."""

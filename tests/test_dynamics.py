@@ -41,6 +41,7 @@ def test_level_flight_position_advances_at_ground_speed(bo105):
     assert out[-1, cv.ZD] == pytest.approx(out[0, cv.ZD], abs=1e-6)
 
 
+@pytest.mark.slow  # compiles step_batch, no other fast test runs (about 10 s cold)
 def test_batch_equals_single_runs_bit_for_bit(bo105, uh60a):
     heavy = bo105.replace(**{"mass.mass_kg": 2400.0, "main_rotor.hub_position_m": [0.05, 0.0, -1.48]})
     trims = [heligym.trim(bo105, 0.0), heligym.trim(uh60a, 40.0), heligym.trim(heavy, 100.0),

@@ -88,9 +88,9 @@ def test_gymnasium_env_checker_passes(env_id):
     assert gym.spec(env_id).entry_point == "heligym.envs.env:HeliEnv" and type(env) is HeliEnv
 
 
-# one task in the fast set (the three share the kernel's vector path; each other one compiles
-# its own parallel kernel, about 12 s on a 2-core machine): the others run with -m slow
-VECTOR_IDS = [IDS[0]] + [pytest.param(i, marks=pytest.mark.slow) for i in IDS[1:]]
+# each task compiles its own vector kernel (6-12 s on a 2-core machine): all three run with
+# -m slow, keeping the fast set under 5 minutes
+VECTOR_IDS = [pytest.param(i, marks=pytest.mark.slow) for i in IDS]
 
 
 @pytest.mark.parametrize("env_id", VECTOR_IDS)

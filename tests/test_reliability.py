@@ -190,6 +190,7 @@ def _soak():
     return mod.soak
 
 
+@pytest.mark.slow  # 11-13 s of episodes; the fast set stays under 5 minutes
 def test_short_soak_has_no_nan_and_terminates_with_reasons():
     r = _soak()(steps=60_000, num_envs=200, seed=1)
     assert r["nan_or_out_of_bounds"] == 0

@@ -12,18 +12,26 @@ pytest.importorskip("stable_baselines3")
 from agents.sb3_vec import HeligymSB3VecEnv  # noqa: E402
 from agents.shaping import landing_pad_potential, potential  # noqa: E402
 
-KW = {"max_episode_seconds": 1.0, "control": "acah", "height_hold": True, "heading_hold": True}
+KW = {"max_episode_seconds": 1.0}
+
+
+def _phi(obs: np.ndarray) -> np.ndarray:
+    """A potential of Hover-v0's observation (its position errors / 10 m and speed / 10 m/s): the
+    adapter's bookkeeping holds for any function of the observation (Hover-v0's vector kernel is
+    the one the other fast tests compile already)."""
+    o = np.asarray(obs, dtype=np.float64)
+    return -10.0 * np.linalg.norm(o[:, 12:15], axis=1) - np.abs(o[:, 0])
 
 
 @pytest.mark.parametrize("gamma", [1.0, 0.99])
 def test_shaping_telescopes_over_an_episode(gamma):
     """Sum over an episode of gamma^k (r'_k - r_k) = gamma^T Phi(s_T) - Phi(s_0), the final
     observation's potential (not the next episode's first)."""
-    plain = HeligymSB3VecEnv("heligym/Landing-v0", num_envs=2, seed=3, **KW)
-    shaped = HeligymSB3VecEnv("heligym/Landing-v0", num_envs=2, seed=3, shaping=(landing_pad_potential, gamma), **KW)
+    plain = HeligymSB3VecEnv("heligym/Hover-v0", num_envs=2, seed=3, **KW)
+    shaped = HeligymSB3VecEnv("heligym/Hover-v0", num_envs=2, seed=3, shaping=(_phi, gamma), **KW)
     o0, o1 = plain.reset(), shaped.reset()
     assert np.array_equal(o0, o1)
-    phi0 = landing_pad_potential(o0)
+    phi0 = _phi(o0)
     rng = np.random.default_rng(0)
     acc = np.zeros(2)
     for k in range(200):
@@ -37,7 +45,7 @@ def test_shaping_telescopes_over_an_episode(gamma):
         if d_p.any():
             assert d_p.all()  # same length: both rows end at the time limit
             final = np.stack([i_s[i]["terminal_observation"] for i in range(2)])
-            want = gamma ** (k + 1) * landing_pad_potential(final) - phi0
+            want = gamma ** (k + 1) * _phi(final) - phi0
             np.testing.assert_allclose(acc, want, rtol=0, atol=2e-4 * (k + 1))  # float32 rewards
             break
     else:
