@@ -8,7 +8,8 @@ discrete LQR with integral action), ``"trim"`` (holds the trim sticks),
 controller: collective down, glide, flare, cushion), ``"landing"`` (scripted powered landing on
 a pad: decelerating glide-path approach, hover, vertical descent; the PID with moving targets),
 the pretrained PPO policies of ``PRETRAINED`` (``"ppo-<task>"``: ``"ppo-hover"``,
-``"ppo-gust"``, ``"ppo-forward"``, ...), or the path of a model saved by ``heligym train``.
+``"ppo-gust"``, ``"ppo-forward"``, ...; ``"dagger-<task>"``: learned by DAgger from a classical
+agent, ``agents.imitation``), or the path of a model saved by ``heligym train``.
 ``heligym`` never imports this package.
 """
 
@@ -60,8 +61,11 @@ AGENTS = {"pid": PIDAgent, "lqr": LQRAgent, "trim": TrimHoldAgent, "random": Ran
 STATE_READERS = ("pid", "lqr", "autorotation", "landing")
 # Pretrained stable-baselines3 policies shipped with the package (train.json in each folder
 # says how each was trained and the command that reproduces it).
+# "dagger-<task>": a policy learned by DAgger from a classical agent (agents.imitation), no reward used.
 PRETRAINED = {"ppo-hover": "pretrained/ppo-hover", "ppo-gust": "pretrained/ppo-gust",
-              "ppo-forward": "pretrained/ppo-forward"}
+              "ppo-forward": "pretrained/ppo-forward", "dagger-hovermte": "pretrained/dagger-hovermte",
+              "dagger-landing": "pretrained/dagger-landing",
+              "dagger-waypoint": "pretrained/dagger-waypoint"}
 
 
 # the target entries the PID and LQR hold (position, heading, speed of the env's reference)

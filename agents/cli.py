@@ -15,6 +15,11 @@ commands to its own (agents need heligym; ``heligym`` itself never imports this 
 ``heligym train {ppo,sac} [ENV_ID] [--aircraft A] [--timesteps N] [--seed S] [--out DIR]
 [--hyperparams FILE.toml] [--eval-episodes E] [--seeds SPEC [--backend local|ray]]``
 
+``heligym imitate [ENV_ID] [--expert pid|lqr|landing|autorotation] [--aircraft A] [--iterations K]
+[--episodes E] [--eval-each N] [--prev-action-noise SIGMA] [--seed S] [--out DIR]
+[--hyperparams FILE.toml] [--guidance KEY=VALUE] [--eval-episodes N]`` (DAgger of a classical
+agent, ``agents.imitation``)
+
 ``heligym tune {ppo,sac} [ENV_ID] [--samples K] [--timesteps N] [--iterations R] [--episodes E]
 [--seed S] [--out DIR] [--backend ray] [--address ADDR]`` (Ray is the only backend: the default)
 
@@ -377,15 +382,51 @@ def cmd_train(args: argparse.Namespace) -> int:
                     hyperparams=args.hyperparams, progress_bar=not args.no_progress, env_kwargs=env_kwargs)
     print(f"saved {out / 'model.zip'} (+ vecnormalize.pkl, train.json; the best evaluated model in {out / 'best'})")
     if args.eval_episodes:
-        res = evaluate(str(out), args.env, episodes=args.eval_episodes, seed=100_000, **(env_kwargs or {}))
-        last = 100_000 + args.eval_episodes - 1
-        print(f"final model, {args.eval_episodes} evaluation episodes (seeds 100000-{last}, "
-              f"reset noise: {describe_noise(res['reset_noise'])}): return {res['return']:.1f} +- "
-              f"{res['return_std']:.1f}, success {100 * res['success_rate']:.0f} % ({res['criterion']})")
-        print(ROW_HEADER)
-        print(format_row(benchmark_row(res)))
+        _print_evaluation(out, args.env, args.eval_episodes, 100_000, env_kwargs)
     ac = f" --aircraft {args.aircraft}" if args.aircraft is not None else ""
     print(f"evaluate with: heligym eval {out} {args.env}{ac}  (or {out / 'best'})")
+    return 0
+
+
+def _print_evaluation(out: Path, env_id: str, episodes: int, seed: int, env_kwargs: dict | None) -> None:
+    """The final model's evaluation over ``episodes`` seeded episodes, and its benchmark row."""
+    res = evaluate(str(out), env_id, episodes=episodes, seed=seed, **(env_kwargs or {}))
+    print(f"final model, {episodes} evaluation episodes (seeds {seed}-{seed + episodes - 1}, "
+          f"reset noise: {describe_noise(res['reset_noise'])}): return {res['return']:.1f} +- "
+          f"{res['return_std']:.1f}, success {100 * res['success_rate']:.0f} % ({res['criterion']})")
+    print(ROW_HEADER)
+    print(format_row(benchmark_row(res)))
+
+
+def _guidance_setting(text: str) -> tuple[str, float]:
+    key, sep, value = text.partition("=")
+    try:
+        v = float(value)
+    except ValueError:
+        v = math.nan
+    if not sep or not key or not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"--guidance {text!r}: expected KEY=NUMBER, e.g. anchor_m=2")
+    return key, v
+
+
+def cmd_imitate(args: argparse.Namespace) -> int:
+    """DAgger: train a policy that imitates a classical agent from the observation alone."""
+    from .imitation import dagger
+    from .train import load_hyperparams
+
+    check_env_id(args.env)
+    load_hyperparams("ppo", args.env, args.hyperparams)  # the policy's network comes from the PPO file
+    env_kwargs = {"aircraft": args.aircraft} if args.aircraft is not None else None
+    with _gym_errors(args.env):
+        out = dagger(args.env, expert=args.expert, out_dir=args.out, iterations=args.iterations,
+                     episodes=args.episodes, seed=args.seed, hyperparams=args.hyperparams, env_kwargs=env_kwargs,
+                     guidance=dict(args.guidance or []), prev_action_noise=args.prev_action_noise,
+                     eval_episodes=args.eval_each)
+    print(f"saved {out / 'model.zip'} (+ vecnormalize.pkl, train.json)")
+    if args.eval_episodes:  # the benchmark's seeds: DAgger flew 10000 + i and 20000 + j
+        _print_evaluation(out, args.env, args.eval_episodes, 0, env_kwargs)
+    ac = f" --aircraft {args.aircraft}" if args.aircraft is not None else ""
+    print(f"evaluate with: heligym eval {out} {args.env}{ac}; fine-tune with PPO: init_from = \"{out}\"")
     return 0
 
 
@@ -482,6 +523,32 @@ def add_agent_commands(sub) -> None:
     t.add_argument("--backend", choices=("local", "ray"), default=None,
                    help="--seeds: one after another (default) or in parallel on Ray (pip install heligym[scale])")
     t.add_argument("--address", default=None, metavar="ADDR", help="--backend ray: the cluster's address")
+
+    m = sub.add_parser("imitate", help="train a policy by DAgger from a classical agent (the expert)")
+    m.add_argument("env", nargs="?", default="heligym/Hover-v0", help=ENV_HELP)
+    m.add_argument("--expert", choices=("pid", "lqr", "landing", "autorotation"), default="pid",
+                   help="the classical agent imitated (default pid)")
+    m.add_argument("--aircraft", default=None, metavar="A", help=AIRCRAFT_HELP + " (recorded in train.json)")
+    m.add_argument("--iterations", type=positive_int, default=10, metavar="K",
+                   help="DAgger iterations; the expert's share of the actions halves each one (default 10)")
+    m.add_argument("--episodes", type=positive_int, default=20, metavar="E",
+                   help="episodes flown per iteration (default 20)")
+    m.add_argument("--seed", type=nonneg_int, default=0, metavar="S", help="seed (default 0)")
+    m.add_argument("--out", default="runs/dagger", metavar="DIR", help="output directory (default runs/dagger)")
+    m.add_argument("--hyperparams", default=None, metavar="FILE.toml",
+                   help="the PPO file whose policy_kwargs give the network (default: agents/hyperparams/ppo.toml)")
+    m.add_argument("--eval-each", type=nonneg_int, default=4, metavar="N",
+                   help="after each iteration the learner flies N episodes alone (the learning curve; the best "
+                        "goes to OUT/best; default 4)")
+    m.add_argument("--prev-action-noise", type=nonneg_float, default=0.1, metavar="SIGMA",
+                   help="noise (stick units) on the observed previous action in the fit, against copying it "
+                        "(default 0.1)")
+    m.add_argument("--guidance", type=_guidance_setting, action="append", metavar="KEY=VALUE",
+                   help="a setting of the expert's task guidance (agents.guidance), e.g. anchor_m=2 on Waypoint-v0; "
+                        "repeatable (default: none)")
+    m.add_argument("--eval-episodes", type=nonneg_int, default=5, metavar="N",
+                   help="evaluate the policy over N episodes (seeds 0..N-1) and print its row (default 5; 0: skip)")
+    m.set_defaults(func=cmd_imitate)
 
     u = sub.add_parser("tune", help="hyperparameter search with Ray Tune (ASHA); writes the best as a file for train")
     u.add_argument("algo", choices=("ppo", "sac"), help="algorithm")

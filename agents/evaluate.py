@@ -526,14 +526,17 @@ def benchmark_row(res: dict) -> dict[str, Any]:
             "return_mean": res["return"], "return_std": res["return_std"],
             "rms_pos_m": res.get("rms_pos_m", float("nan")), "rms_speed_mps": res.get("rms_speed_mps", float("nan")),
             "task_score": task_score(res), "training_steps": tr.get("total_timesteps"),
-            "training_s": tr.get("wall_clock_s"), "criterion": res.get("criterion", "")}
+            "training_s": tr.get("wall_clock_s"), "training_algo": tr.get("algo"),
+            "criterion": res.get("criterion", "")}
 
 
 def format_row(row: dict[str, Any]) -> str:
     """A ``benchmark_row`` as a markdown table row (columns ``ROW_COLUMNS``, header ``ROW_HEADER``)."""
     steps, secs = row.get("training_steps"), row.get("training_s")
     if steps:
-        training = f"{steps / 1e6:.3g}M steps" + (f", {secs:.0f} s" if secs else "")
+        # DAgger (agents.imitation): the steps are the expert-labelled ones
+        what = "DAgger, {}M labelled steps" if row.get("training_algo") == "dagger" else "{}M steps"
+        training = what.format(f"{steps / 1e6:.3g}") + (f", {secs:.0f} s" if secs else "")
     else:
         training = "-"
     cells = (row["env"].removeprefix("heligym/"), row["agent"], row["aircraft"], str(row["episodes"]),

@@ -449,10 +449,16 @@ class WaypointGuidance(Guidance):
     the waypoint, with the turn radius at most ``fly_by_radius(capture_margin * capture radius,
     course change)`` (the arc passes the waypoint inside the capture radius) and the speed slowed
     (``a_max_mps2``) to the turn's speed, sqrt(R g tan(bank)), before it. Without it the turn begins
-    at the capture (a fly-over path)."""
+    at the capture (a fly-over path).
+
+    ``anchor_m`` (default inf: off): the reference vehicle is pulled back to within that distance
+    of the aircraft (horizontally and in height) before each step, so the reference never runs
+    away from an aircraft flown by someone else (the expert of ``agents.imitation``, whose labels
+    then depend on the aircraft's state and the course, not on a hidden vehicle far away)."""
 
     DEFAULTS = {"bank_deg": 20.0, "a_max_mps2": 1.5, "jerk_mps3": 1.5, "lat_jerk_mps3": 3.0,
-                "yaw_rate_dps": 20.0, "capture_margin": 0.5, "max_climb_mps": 3.0, "min_speed_mps": 2.0}
+                "yaw_rate_dps": 20.0, "capture_margin": 0.5, "max_climb_mps": 3.0, "min_speed_mps": 2.0,
+                "anchor_m": math.inf}
 
     def __init__(self, env, **settings) -> None:
         self.g = dict(self.DEFAULTS, **settings)
@@ -490,6 +496,14 @@ class WaypointGuidance(Guidance):
         nxt = None
         if all(k in tg for k in NEXT_FIELDS) and np.isfinite(tg["next_x"]):
             nxt = np.array([tg["next_x"], tg["next_y"], tg["next_z"]], dtype=float)
+        if math.isfinite(g["anchor_m"]):
+            off = np.array([s["x"], s["y"]], dtype=float) - self.veh.p
+            d_off = float(np.hypot(*off))
+            if d_off > g["anchor_m"]:
+                self.veh.p += off * (1.0 - g["anchor_m"] / d_off)
+            dz = float(s["z"]) - self.z
+            if abs(dz) > g["anchor_m"]:
+                self.z += dz - math.copysign(g["anchor_m"], dz)
         dist = float(np.hypot(*(wp[:2] - self.veh.p)))
         v_cmd = v_leg
         if nxt is not None:
@@ -554,4 +568,8 @@ def make_guidance(env, **settings) -> Guidance | None:
     kind = guidance_kind(env)
     if kind is None or getattr(env, "num_envs", 1) != 1:
         return None
+    unknown = sorted(set(settings) - set(GUIDANCE[kind].DEFAULTS))
+    if unknown:
+        raise ValueError(f"guidance settings {unknown} are unknown to {GUIDANCE[kind].__name__}; "
+                         f"it has {sorted(GUIDANCE[kind].DEFAULTS)}")
     return GUIDANCE[kind](env, **settings)

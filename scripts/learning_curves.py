@@ -3,7 +3,9 @@ evaluation return against the environment steps (as RL Zoo and CleanRL publish t
 
 Usage: ``python scripts/learning_curves.py [--runs runs] [--out docs/img]``. Reads every
 ``RUNS/<algo>-<task>/seed_<S>/eval/evaluations.npz`` (written by ``heligym train``'s periodic
-evaluation: 4 deterministic episodes of the training env settings every 50,000 steps), keeps
+evaluation: 4 deterministic episodes of the training env settings every 50,000 steps) and every
+``RUNS/dagger-<task>/seed_<S>/train.json`` (``heligym imitate``: the learner alone over 4 fixed
+episodes of the env's defaults after each DAgger iteration, against the steps flown), keeps
 the curves' data in ``docs/learning_curves.json`` (so the figures can be redrawn without the
 git-ignored runs: ``--from-json``) and writes ``OUT/learning_<task>.png``: per algorithm the
 mean over seeds of the evaluation's mean return (line) and the range over seeds (band), with
@@ -28,13 +30,28 @@ TASKS = {"hover": "heligym/Hover-v0", "gust": "heligym/GustRejection-v0", "forwa
          "hovermte": "heligym/HoverMTE-v0", "acceldecel": "heligym/AccelDecel-v0",
          "waypoint": "heligym/Waypoint-v0", "autorotation": "heligym/Autorotation-v0",
          "landing": "heligym/Landing-v0"}
-RUN_RE = re.compile(r"^(ppo|sac|td3)-([a-z0-9]+)$")
+RUN_RE = re.compile(r"^(ppo|sac|td3|dagger)-([a-z0-9]+)$")
+
+
+def _dagger_curve(seed_dir: Path) -> dict | None:
+    """A DAgger run (``heligym imitate``): the learner alone after each iteration's fit, against the
+    environment steps flown so far (the expert-labelled ones)."""
+    meta_f = seed_dir / "train.json"
+    if not meta_f.is_file():
+        return None
+    log = (json.loads(meta_f.read_text()).get("imitation") or {}).get("log") or []
+    log = [r for r in log if "learner_return" in r]
+    if not log:
+        return None
+    return {"timesteps": [int(r["samples"]) for r in log], "return": [round(r["learner_return"], 2) for r in log],
+            "return_std": [round(r["learner_return_std"], 2) for r in log], "length": [0.0] * len(log),
+            "success": [r["learner_success"] for r in log]}
 
 
 def _curve(seed_dir: Path) -> dict | None:
     f = seed_dir / "eval" / "evaluations.npz"
     if not f.is_file():
-        return None
+        return _dagger_curve(seed_dir)
     d = np.load(f)
     if d["timesteps"].size == 0:
         return None
@@ -95,7 +112,8 @@ def plot(task: str, algos: dict, path: Path) -> None:
         t = np.array(next(iter(seeds.values()))["timesteps"][:n]) / 1e6
         r = np.array([s["return"][:n] for s in seeds.values()])
         first = next(iter(seeds.values()))
-        label = f"{algo.upper()} ({len(seeds)} seed{'s' if len(seeds) > 1 else ''}"
+        name = "DAgger, the learner alone" if algo == "dagger" else algo.upper()
+        label = f"{name} ({len(seeds)} seed{'s' if len(seeds) > 1 else ''}"
         if first.get("init_from"):
             label += f", from {first['init_from']}"
         line, = ax.plot(t, r.mean(axis=0), label=label + ")")

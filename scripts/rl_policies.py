@@ -60,8 +60,10 @@ def _summary(res: dict) -> dict:
 def best_step(run: Path) -> int | None:
     """Steps of the best evaluated checkpoint (the first maximum of the periodic evaluation)."""
     f = run / "eval" / "evaluations.npz"
-    if not f.is_file():
-        return None
+    if not f.is_file():  # a DAgger run (agents.imitation): the last iteration marked best in its log
+        meta = json.loads((run / "train.json").read_text()) if (run / "train.json").is_file() else {}
+        marked = [r["samples"] for r in (meta.get("imitation") or {}).get("log", []) if r.get("best")]
+        return int(marked[-1]) if marked else None
     d = np.load(f)
     return int(d["timesteps"][int(np.argmax(d["results"].mean(axis=1)))]) if d["timesteps"].size else None
 
@@ -144,7 +146,8 @@ def ship(run: Path, name: str, best: bool = False, episodes: int = 20, note: str
     dest = ROOT / "agents" / "pretrained" / name
     dest.mkdir(parents=True, exist_ok=True)
     rel = run.relative_to(ROOT) if run.is_absolute() else run
-    hp_file = hyperparams or f"agents/hyperparams/{meta['algo']}.toml"
+    # a DAgger policy's network comes from the PPO file (agents.imitation)
+    hp_file = hyperparams or f"agents/hyperparams/{'ppo' if meta['algo'] == 'dagger' else meta['algo']}.toml"
     if checkpoint is not None:
         ck = run / "checkpoints"
         shutil.copyfile(ck / f"rl_model_{checkpoint}_steps.zip", dest / "model.zip")
@@ -161,17 +164,22 @@ def ship(run: Path, name: str, best: bool = False, episodes: int = 20, note: str
         src = run / "best" if best else run
         shutil.copyfile(src / ("best_model.zip" if best else "model.zip"), dest / "model.zip")
         shutil.copyfile(src / "vecnormalize.pkl", dest / "vecnormalize.pkl")
-        model = (f"the run's best evaluated checkpoint ({rel}/best, {ev['best'].get('steps')} steps)" if best
+        model = (f"the run's best evaluated checkpoint ({rel}/best, {ev['best'].get('steps') or best_step(run)} steps)"
+                 if best
                  else f"the run's final model ({rel}/model.zip)")
     rec = {"algo": meta["algo"], "env": meta["env"], "seed": meta["seed"], "total_timesteps": meta["total_timesteps"],
            "n_envs": meta["n_envs"],
            "hyperparameters": f"{hp_file} [\"{meta['env']}\"]",
-           "env_kwargs": meta["env_kwargs"], "reproduce": reproduce_command(meta, rel, hyperparams),
+           "env_kwargs": meta["env_kwargs"],
+           "reproduce": meta.get("reproduce") or reproduce_command(meta, rel, hyperparams),
            "model": model,
            "wall_clock_s": round(meta["wall_clock_s"], 1),
            "machine": "the 2-core development machine, shared with other work (wall time under that load)",
            "evaluation": dict(ev[which], command=f"heligym eval {name} {meta['env']} --episodes {episodes}"),
            "seeds": seed_table(run, episodes)}
+    for k in ("policy", "imitation"):  # a DAgger policy (agents.imitation): its method and log
+        if k in meta:
+            rec[k] = meta[k]
     if stages:
         rec["curriculum"] = list(stages) + [rec["reproduce"]]
     if note:

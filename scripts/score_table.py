@@ -112,9 +112,11 @@ def learning_curve_section(curves_dir: str | None) -> list[str]:
     lines += ["`python scripts/learning_curves.py --runs DIR` over the runs (data in `docs/learning_curves.json`, "
               "`--from-json` redraws). Each curve is the training's periodic evaluation, 4 deterministic episodes "
               "with that run's own env settings (control, reward scales and weights), so its returns compare "
-              "along the curve, not between envs. ForwardFlight-v0 is the shipped `ppo-forward`'s run; the "
-              "HoverMTE-v0, Waypoint-v0 and Landing-v0 curves are attempts that miss their criterion (the "
-              "section on the mission tasks below). One seed each.", ""]
+              "along the curve, not between envs or runs. ForwardFlight-v0 is the shipped `ppo-forward`'s run; "
+              "the PPO curves of HoverMTE-v0, Waypoint-v0 and Landing-v0 are attempts that miss their criterion "
+              "(one seed each, the section on the mission tasks below). Their DAgger curves (`heligym imitate`, "
+              "two seeds, the shipped `dagger-*` policies' runs) are the learner flying alone, 4 fixed episodes "
+              "of the env's defaults after each iteration, against the steps flown.", ""]
     for p in pngs:
         rel = p.resolve().relative_to((ROOT / "docs").resolve()) if (ROOT / "docs") in p.resolve().parents else p
         lines += [f"![{p.stem}]({rel})", ""]
