@@ -462,6 +462,9 @@ class WaypointGuidance(Guidance):
 
     def __init__(self, env, **settings) -> None:
         self.g = dict(self.DEFAULTS, **settings)
+        a = self.g["anchor_m"]
+        if isinstance(a, bool) or not isinstance(a, (int, float)) or not a > 0.0:
+            raise ValueError(f"anchor_m={a!r} must be a positive distance in m (inf: no anchor)")
         super().__init__(env)
         self.capture_m = float(self.base.task_options.get("capture_radius_m", 10.0))
 

@@ -102,6 +102,8 @@ def test_dagger_learns_the_hover(tmp_path):
 def test_guidance_settings_are_checked(tmp_path):
     with pytest.raises(ValueError, match=r"\['anchor_mm'\] are unknown to WaypointGuidance"):
         dagger("heligym/Waypoint-v0", out_dir=str(tmp_path), guidance={"anchor_mm": 2.0})
+    with pytest.raises(ValueError, match=r"anchor_m=-1\.0 must be a positive distance"):
+        dagger("heligym/Waypoint-v0", out_dir=str(tmp_path), guidance={"anchor_m": -1.0})
     with pytest.raises(ValueError, match="heligym/Hover-v0 has no task guidance"):
         dagger("heligym/Hover-v0", out_dir=str(tmp_path), guidance={"anchor_m": 2.0})
     with pytest.raises(ValueError, match="'landing' expert flies no task guidance"):
