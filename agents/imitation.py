@@ -175,15 +175,8 @@ def dagger(env_id: str, expert: str = "pid", out_dir: str = "runs/dagger", itera
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
 
-    # the learner: the PPO model that heligym train would build (so that PPO can start from it)
-    venv = VecNormalize(HeligymSB3VecEnv(env_id, num_envs=1, seed=seed, **env_kwargs), norm_obs=True,
-                        norm_reward=False, training=False)
-    ppo_kw = {k: hp[k] for k in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda",
-                                 "clip_range", "ent_coef", "max_grad_norm", "target_kl") if k in hp}
-    # one env: a minibatch of the whole rollout (no effect on DAgger; spares SB3's minibatch warning)
-    ppo_kw["batch_size"] = int(ppo_kw.get("n_steps", 2048))
-    model = PPO("MlpPolicy", venv, seed=seed, device="cpu", policy_kwargs=policy_kwargs, verbose=0, **ppo_kw)
-    policy = model.policy
+    # the expert and its env first: a bad expert or guidance is refused before the learner's
+    # vector env is built (its kernel compiles on first use)
     env = gym.make(env_id, **env_kwargs)
     pilot = make_agent(expert, env)
     prev_cols = tuple(i for i, n in enumerate(env.unwrapped.obs_names) if n.startswith("prev_"))
@@ -195,6 +188,15 @@ def dagger(env_id: str, expert: str = "pid", out_dir: str = "runs/dagger", itera
         if make_guidance(env) is None:
             raise ValueError(f"guidance={guidance!r}: {env_id} has no task guidance (agents.guidance)")
         pilot.guidance = make_guidance(env, **guidance)
+    # the learner: the PPO model that heligym train would build (so that PPO can start from it)
+    venv = VecNormalize(HeligymSB3VecEnv(env_id, num_envs=1, seed=seed, **env_kwargs), norm_obs=True,
+                        norm_reward=False, training=False)
+    ppo_kw = {k: hp[k] for k in ("n_steps", "batch_size", "n_epochs", "learning_rate", "gamma", "gae_lambda",
+                                 "clip_range", "ent_coef", "max_grad_norm", "target_kl") if k in hp}
+    # one env: a minibatch of the whole rollout (no effect on DAgger; spares SB3's minibatch warning)
+    ppo_kw["batch_size"] = int(ppo_kw.get("n_steps", 2048))
+    model = PPO("MlpPolicy", venv, seed=seed, device="cpu", policy_kwargs=policy_kwargs, verbose=0, **ppo_kw)
+    policy = model.policy
     rng = np.random.default_rng(seed)
     ck = out / "checkpoints"
     ck.mkdir(exist_ok=True)
