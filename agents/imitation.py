@@ -40,12 +40,9 @@ import numpy as np
 
 
 def _learner_action(policy, norm, obs: np.ndarray) -> np.ndarray:
-    import torch
-
-    o = norm.normalize_obs(np.asarray(obs, dtype=np.float32)[None])
-    with torch.no_grad():
-        a = policy._predict(torch.as_tensor(o, dtype=torch.float32), deterministic=True)
-    return np.clip(a.numpy()[0], -1.0, 1.0).astype(np.float32)
+    """The learner's deterministic action (SB3's ``predict``: clipped to the action space)."""
+    a, _ = policy.predict(norm.normalize_obs(np.asarray(obs, dtype=np.float32)), deterministic=True)
+    return np.asarray(a, dtype=np.float32)
 
 
 def _fly(env, expert, policy, norm, seed: int, beta: float, rng: np.random.Generator
